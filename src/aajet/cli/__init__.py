@@ -1,0 +1,62 @@
+"""Command-line interface: ``aajet <command> ...``.
+
+Each command lives in its own module of this package and exposes
+``register(subparsers) -> None``, which adds its sub-parser and sets ``func`` (a callable taking
+the parsed ``argparse.Namespace`` and returning the process exit code). Modules are discovered
+automatically, so adding a command never edits this file.
+
+Exit codes: 0 success, 1 run-time failure, 2 invalid input (case file, options).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from aajet import __version__
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_INVALID_INPUT = 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the top-level parser with every discovered sub-command registered."""
+    parser = argparse.ArgumentParser(
+        prog="aajet",
+        description="Semi-resolved CFD-DEM simulator of micro-abrasive air jets (Zhu et al. 2021).",
+    )
+    parser.add_argument("--version", action="version", version=f"aajet {__version__}")
+    parser.add_argument(
+        "-v", "--verbose", action="count", default=0, help="more log output (-vv for debug)"
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    package = sys.modules[__name__]
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        register = getattr(module, "register", None)
+        if register is not None:
+            register(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``aajet`` console script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    level = (logging.WARNING, logging.INFO, logging.DEBUG)[min(args.verbose, 2)]
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_INVALID_INPUT
+    return int(args.func(args))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

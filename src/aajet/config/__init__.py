@@ -1,0 +1,1 @@
+"""aajet.config layer (see DESIGN.md, Layers)."""

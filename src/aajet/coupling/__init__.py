@@ -1,0 +1,1 @@
+"""aajet.coupling layer (see DESIGN.md, Layers)."""

@@ -1,0 +1,1 @@
+"""aajet.dem layer (see DESIGN.md, Layers)."""

@@ -1,0 +1,1 @@
+"""aajet.gas layer (see DESIGN.md, Layers)."""

@@ -1,0 +1,1 @@
+"""aajet.io layer (see DESIGN.md, Layers)."""

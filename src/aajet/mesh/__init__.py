@@ -1,0 +1,1 @@
+"""aajet.mesh layer (see DESIGN.md, Layers)."""

@@ -1,0 +1,1 @@
+"""aajet.post layer (see DESIGN.md, Layers)."""

@@ -1,0 +1,1 @@
+"""aajet.theory layer (see DESIGN.md, Layers)."""
