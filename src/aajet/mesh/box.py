@@ -42,7 +42,9 @@ def box_mesh(
     upper = np.asarray(upper, dtype=np.float64)
     nx, ny, nz = (int(s) for s in shape)
     if min(nx, ny, nz) < 1 or np.any(upper <= lower):
-        raise ValueError(f"box_mesh: need shape ≥ 1 and upper > lower, got {shape}, {lower}, {upper}")
+        raise ValueError(
+            f"box_mesh: need shape ≥ 1 and upper > lower, got {shape}, {lower}, {upper}"
+        )
     side_map = {s: (s, "wall") for s in BOX_SIDES}
     if sides:
         unknown = set(sides) - set(BOX_SIDES)

@@ -18,7 +18,14 @@ from aajet.mesh.core import Mesh, MeshError, Patch
 
 #: Outward-oriented face templates (OpenFOAM cellModels, VTK point order).
 FACE_TEMPLATES: dict[str, tuple[tuple[int, ...], ...]] = {
-    "hexahedron": ((0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7)),
+    "hexahedron": (
+        (0, 4, 7, 3),
+        (1, 2, 6, 5),
+        (0, 1, 5, 4),
+        (3, 7, 6, 2),
+        (0, 3, 2, 1),
+        (4, 5, 6, 7),
+    ),
     "tetra": ((0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)),
     "wedge": ((0, 2, 1), (3, 4, 5), (0, 1, 4, 3), (1, 2, 5, 4), (0, 3, 5, 2)),
     "pyramid": ((0, 3, 2, 1), (0, 1, 4), (1, 2, 4), (2, 3, 4), (0, 4, 3)),
@@ -158,7 +165,11 @@ def mesh_from_cells(
     unknown = sorted(set(names.tolist()) - set(order_names))
     if unknown:
         raise MeshError(f"boundary classifier returned unknown patch names {unknown}")
-    pid = np.array([order_names.index(n) for n in names.tolist()], dtype=np.int64) if names.size else np.zeros(0, np.int64)
+    pid = (
+        np.array([order_names.index(n) for n in names.tolist()], dtype=np.int64)
+        if names.size
+        else np.zeros(0, np.int64)
+    )
     ob = np.lexsort((b_owner, pid))
     b_faces, b_owner, pid = b_faces[ob], b_owner[ob], pid[ob]
 

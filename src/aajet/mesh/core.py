@@ -241,7 +241,8 @@ class Mesh:
             raise MeshError(f"points must have shape (n, 3), got {self.points.shape}")
         if self.face_offsets.shape[0] != nf + 1:
             raise MeshError(
-                f"face_offsets has {self.face_offsets.shape[0]} entries, expected n_faces+1 = {nf + 1}"
+                f"face_offsets has {self.face_offsets.shape[0]} entries, "
+                f"expected n_faces+1 = {nf + 1}"
             )
         if self.face_offsets[0] != 0 or self.face_offsets[-1] != self.face_points.shape[0]:
             raise MeshError("face_offsets must start at 0 and end at len(face_points)")

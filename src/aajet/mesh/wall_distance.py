@@ -15,7 +15,9 @@ from scipy.spatial import cKDTree
 
 
 @nb.njit(cache=True)
-def closest_point_on_triangle(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+def closest_point_on_triangle(
+    p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray
+) -> np.ndarray:
     """Closest point to ``p`` on the triangle (a, b, c) [m] (all (3,) float64)."""
     ab = b - a
     ac = c - a
@@ -62,7 +64,9 @@ def _min_distance_csr(
         best = np.inf
         for k in range(offsets[i], offsets[i + 1]):
             t = candidates[k]
-            q = closest_point_on_triangle(points[i], triangles[t, 0], triangles[t, 1], triangles[t, 2])
+            q = closest_point_on_triangle(
+                points[i], triangles[t, 0], triangles[t, 1], triangles[t, 2]
+            )
             d = np.sqrt(np.sum((points[i] - q) ** 2))
             if d < best:
                 best = d

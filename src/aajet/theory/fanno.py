@@ -87,7 +87,9 @@ def fanno_pressure_ratio(mach: float, gamma: float = 1.4) -> float:
     return math.sqrt((gamma + 1.0) / (2.0 + (gamma - 1.0) * mach * mach)) / mach
 
 
-def isentropic_mass_flux(p0: float, t0: float, mach: float, gamma: float, gas_constant: float) -> float:
+def isentropic_mass_flux(
+    p0: float, t0: float, mach: float, gamma: float, gas_constant: float
+) -> float:
     """G = p₀ √(γ/(R T₀)) M (1 + (γ−1)M²/2)^(−(γ+1)/(2(γ−1))) [kg/(m² s)]."""
     return (
         p0
@@ -154,7 +156,8 @@ def fanno_nozzle(
     """
     if total_pressure <= ambient_pressure:
         raise ValueError(
-            f"total pressure {total_pressure} Pa must exceed the ambient pressure {ambient_pressure} Pa"
+            f"total pressure {total_pressure} Pa must exceed the ambient pressure "
+            f"{ambient_pressure} Pa"
         )
     g = gamma
     area = 0.25 * math.pi * diameter**2

@@ -50,7 +50,9 @@ def test_distorted_hex_mesh_conserves_volume():
     pts[interior] += rng.uniform(-0.08, 0.08, pts[interior].shape)
     points = pts.reshape(-1, 3)
     hexes = hexes_from_structured_block(np.arange(points.shape[0]).reshape(n + 1, n + 1, n + 1))
-    m = mesh_from_cells(points, {"hexahedron": hexes}, lambda c, nrm: np.full(len(c), "w"), {"w": "wall"})
+    m = mesh_from_cells(
+        points, {"hexahedron": hexes}, lambda c, nrm: np.full(len(c), "w"), {"w": "wall"}
+    )
     np.testing.assert_allclose(m.volume, 1.0, rtol=1e-13)
     assert m.cell_volumes.min() > 0
     assert _closedness(m).max() < 1e-13
@@ -69,10 +71,17 @@ def test_affine_mesh_volumes_and_centroids_are_exact():
 
 def test_tetra_and_wedge_volumes_match_analytic():
     pts = np.array([[0, 0, 0], [2, 0, 0], [0, 3, 0], [0, 0, 4], [2, 0, 4], [0, 3, 4]], float)
-    tet = mesh_from_cells(pts, {"tetra": np.array([[0, 1, 2, 3]])}, lambda c, n: np.full(len(c), "b"), {"b": "wall"})
+    tet = mesh_from_cells(
+        pts, {"tetra": np.array([[0, 1, 2, 3]])}, lambda c, n: np.full(len(c), "b"), {"b": "wall"}
+    )
     np.testing.assert_allclose(tet.cell_volumes[0], 2 * 3 * 4 / 6, rtol=1e-14)
     np.testing.assert_allclose(tet.cell_centres[0], pts[:4].mean(0), rtol=1e-14)
-    wedge = mesh_from_cells(pts, {"wedge": np.array([[0, 1, 2, 3, 4, 5]])}, lambda c, n: np.full(len(c), "b"), {"b": "wall"})
+    wedge = mesh_from_cells(
+        pts,
+        {"wedge": np.array([[0, 1, 2, 3, 4, 5]])},
+        lambda c, n: np.full(len(c), "b"),
+        {"b": "wall"},
+    )
     np.testing.assert_allclose(wedge.cell_volumes[0], 0.5 * 2 * 3 * 4, rtol=1e-14)
     np.testing.assert_allclose(wedge.cell_centres[0], [2 / 3, 1.0, 2.0], rtol=1e-13)
     assert wedge.n_faces == 5
@@ -86,7 +95,14 @@ def test_wall_distance_box_matches_analytic():
     # walls are the four x/y sides only
     exact = np.minimum.reduce([c[:, 0] - lo[0], hi[0] - c[:, 0], c[:, 1] - lo[1], hi[1] - c[:, 1]])
     np.testing.assert_allclose(m.wall_distance, exact, rtol=1e-12, atol=1e-15)
-    no_wall = box_mesh(lo, hi, (2, 2, 2), sides={s: ("open", "opening") for s in ("x_min", "x_max", "y_min", "y_max", "z_min", "z_max")})
+    no_wall = box_mesh(
+        lo,
+        hi,
+        (2, 2, 2),
+        sides={
+            s: ("open", "opening") for s in ("x_min", "x_max", "y_min", "y_max", "z_min", "z_max")
+        },
+    )
     assert np.all(np.isinf(no_wall.wall_distance))
 
 
@@ -126,17 +142,31 @@ def test_merge_points_joins_coincident_points():
     "mutate, message",
     [
         (lambda a: a.update(owner=a["owner"][:-1]), "face_offsets"),
-        (lambda a: a.update(patches=[Patch(p.name, "wal", p.start, p.size) for p in a["patches"]]), "allowed"),
+        (
+            lambda a: a.update(
+                patches=[Patch(p.name, "wal", p.start, p.size) for p in a["patches"]]
+            ),
+            "allowed",
+        ),
         (lambda a: a.update(patches=a["patches"][1:]), "starts at face"),
         (lambda a: a.update(patches=a["patches"][:-1]), "cover faces"),
-        (lambda a: a.update(face_points=np.where(a["face_points"] == 0, 10**6, a["face_points"])), "out of range"),
+        (
+            lambda a: a.update(
+                face_points=np.where(a["face_points"] == 0, 10**6, a["face_points"])
+            ),
+            "out of range",
+        ),
     ],
 )
 def test_inconsistent_mesh_is_rejected(mutate, message):
     m = box_mesh([0, 0, 0], [1, 1, 1], (2, 2, 2))
     args = dict(
-        points=m.points, face_offsets=m.face_offsets, face_points=m.face_points,
-        owner=m.owner, neighbour=m.neighbour, patches=list(m.patches),
+        points=m.points,
+        face_offsets=m.face_offsets,
+        face_points=m.face_points,
+        owner=m.owner,
+        neighbour=m.neighbour,
+        patches=list(m.patches),
     )
     mutate(args)
     with pytest.raises(MeshError, match=message):

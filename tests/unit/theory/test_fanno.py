@@ -34,7 +34,11 @@ def test_colebrook_and_sutherland_reference_values():
 
 @pytest.mark.parametrize(
     "gauge, mdot, p_exit, v_jet",
-    [(0.43e6, 0.062e-3, 0.226e6, 446.0), (0.60e6, 0.083e-3, 0.302e6, 479.0), (0.69e6, 0.094e-3, 0.342e6, 492.0)],
+    [
+        (0.43e6, 0.062e-3, 0.226e6, 446.0),
+        (0.60e6, 0.083e-3, 0.302e6, 479.0),
+        (0.69e6, 0.094e-3, 0.342e6, 492.0),
+    ],
 )
 def test_paper_nozzle_reproduces_spec_table(gauge, mdot, p_exit, v_jet):
     """spec/physics.md §6 (independent derivation): ṁ within 1 %, choked, M_exit = 1."""
