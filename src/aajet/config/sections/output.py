@@ -1,0 +1,30 @@
+"""``[output]``: results folder, snapshot and checkpoint schedules."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from aajet.config.dimensions import TIME
+from aajet.config.schema import Section, flag, integer, quantity, text
+
+
+@dataclass(frozen=True)
+class OutputSection(Section):
+    """What is written where (times in s)."""
+
+    NAME: ClassVar[str] = "output"
+    TITLE: ClassVar[str] = "Output: results folder, ParaView snapshots, checkpoints."
+
+    directory: str = text(
+        "", "results folder (relative to the working directory); empty: results/<case.name>"
+    )
+    every: float = quantity(
+        10e-6, TIME, "us", "interval between field/particle snapshots (ASSUMED)", gt=0.0, le=10.0
+    )
+    write_fields: bool = flag(True, "write gas fields (fields/*.vtu)")
+    write_particles: bool = flag(True, "write particles (particles/*.vtp)")
+    checkpoint_every: float = quantity(
+        0.1e-3, TIME, "ms", "interval between checkpoints; 0: none", ge=0.0, le=10.0
+    )
+    keep_checkpoints: int = integer(3, "number of most recent checkpoints kept", ge=1)
