@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import logging
 import os
+import tomllib
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from aajet.config.case import Case
 from aajet.config.convert import closest, convert_table, type_name

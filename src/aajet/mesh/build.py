@@ -1,7 +1,9 @@
 """Assemble a :class:`~aajet.mesh.core.Mesh` from cell-to-point connectivity.
 
 Used by the built-in meshers (box, nozzle O-grid) and by the gmsh reader: cells are given by
-their point lists in the VTK/OpenFOAM ordering of each cell shape; faces are generated from
+their point lists in OpenFOAM's ordering of each cell shape (the same as VTK's for hexahedra,
+tetrahedra and pyramids; a wedge's base (0, 1, 2) is counter-clockwise seen from its top
+(3, 4, 5), the mirror of VTK's wedge); faces are generated from
 per-shape templates (outward-oriented), shared faces are found by sorting, internal faces are
 put in OpenFOAM's upper-triangular order and boundary faces are grouped by patch with a
 user-supplied classifier.
@@ -16,7 +18,7 @@ from scipy.spatial import cKDTree
 
 from aajet.mesh.core import Mesh, MeshError, Patch
 
-#: Outward-oriented face templates (OpenFOAM cellModels, VTK point order).
+#: Outward-oriented face templates (OpenFOAM cellModels point order; see the module docstring).
 FACE_TEMPLATES: dict[str, tuple[tuple[int, ...], ...]] = {
     "hexahedron": (
         (0, 4, 7, 3),
@@ -85,7 +87,7 @@ def mesh_from_cells(
     points : (n_points, 3) float64
         Point coordinates [m].
     cells : mapping shape → (n, k) int array
-        Cells of each shape in :data:`FACE_TEMPLATES`, in VTK point order. Cell indices are
+        Cells of each shape in :data:`FACE_TEMPLATES`, in OpenFOAM point order. Cell indices are
         assigned in the mapping's iteration order.
     classify : callable
         Returns the patch name of each boundary face from its centre and outward unit normal.

@@ -139,8 +139,17 @@ class Mesh:
 
     @cached_property
     def n_cells(self) -> int:
-        """Number of cells."""
-        return int(self.owner.max()) + 1 if self.owner.size else 0
+        """Number of cells: 1 + the largest owner or neighbour index (as OpenFOAM's polyMesh).
+
+        A cell may own no face at all (every face internal, every neighbour numbered lower),
+        so the neighbours count too.
+        """
+        if not self.owner.size:
+            return 0
+        top = int(self.owner.max())
+        if self.neighbour.size:
+            top = max(top, int(self.neighbour.max()))
+        return top + 1
 
     @property
     def volume(self) -> float:
@@ -257,9 +266,8 @@ class Mesh:
             raise MeshError(f"{ni} neighbours for only {nf} faces")
         if nf and self.owner.min() < 0:
             raise MeshError("negative owner index")
-        n_cells = int(self.owner.max()) + 1 if nf else 0
-        if ni and (self.neighbour.min() < 0 or self.neighbour.max() >= n_cells):
-            raise MeshError("neighbour index out of range of the owner cells")
+        if ni and self.neighbour.min() < 0:
+            raise MeshError("negative neighbour index")
         if ni and np.any(self.owner[:ni] >= self.neighbour):
             bad = int(np.argmax(self.owner[:ni] >= self.neighbour))
             raise MeshError(f"internal face {bad}: owner must be lower than neighbour")

@@ -118,12 +118,12 @@ class MeshSection(Section):
         gt=0.0,
     )
     ogrid_core_fraction: float = quantity(
-        0.55,
+        0.7,
         DIMENSIONLESS,
         "",
         "side of the O-grid's square core as a fraction of the local diameter",
         ge=0.3,
-        le=0.8,
+        le=0.75,
     )
     renumber: str = choice(
         "none", ("none", "hilbert"), "cell renumbering for memory locality (Hilbert curve)"
