@@ -9,6 +9,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from aajet.mesh import nozzle_mesh, quality_report
@@ -46,7 +47,10 @@ def test_checkmesh_accepts_default_mesh(tmp_path):
         header = f"FoamFile {{ version 2.0; format ascii; class dictionary; object {name}; }}\n"
         (tmp_path / "system" / name).write_text(header + body + "\n")
     run = subprocess.run(
-        [CHECKMESH, "-case", str(tmp_path)], capture_output=True, text=True, env=_openfoam_env(),
+        [CHECKMESH, "-case", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=_openfoam_env(),
         timeout=300,
     )
     out = run.stdout + run.stderr
@@ -61,3 +65,9 @@ def test_checkmesh_accepts_default_mesh(tmp_path):
     assert non_orth == pytest.approx(q.max_non_orthogonality, rel=1e-4)
     assert skew == pytest.approx(q.max_skewness, rel=1e-4)
     assert volume == pytest.approx(mesh.volume, rel=1e-5)
+    # checkMesh's "average" is acos(mean cos θ) over internal faces (primitiveMeshCheck.C)
+    average = float(
+        re.search(r"non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)", out).group(1)
+    )
+    theta = np.radians(q.non_orthogonality[: mesh.n_internal_faces])
+    assert average == pytest.approx(np.degrees(np.arccos(np.cos(theta).mean())), rel=1e-4)
