@@ -41,7 +41,7 @@ _BLOCK = 32768
 ENCODINGS = ("zlib", "ascii")
 
 
-def _as_vtk_array(name: str, values, n: int, what: str) -> np.ndarray:
+def as_vtk_array(name: str, values, n: int, what: str) -> np.ndarray:
     a = np.asarray(values)
     if a.dtype == np.bool_:
         a = a.astype(np.uint8)
@@ -52,7 +52,7 @@ def _as_vtk_array(name: str, values, n: int, what: str) -> np.ndarray:
     return np.ascontiguousarray(a.astype(a.dtype.newbyteorder("<")))
 
 
-def _data_array(fh: IO, name: str | None, a: np.ndarray, encoding: str, indent: str) -> None:
+def write_data_array(fh: IO, name: str | None, a: np.ndarray, encoding: str, indent: str) -> None:
     attrs = f'type="{_VTK_TYPE[a.dtype.newbyteorder("=")]}"'
     if name is not None:
         attrs += f" Name={quoteattr(name)}"
@@ -79,7 +79,7 @@ def _data_array(fh: IO, name: str | None, a: np.ndarray, encoding: str, indent: 
     fh.write("</DataArray>\n")
 
 
-def _file_open(fh: IO, kind: str, encoding: str) -> None:
+def write_file_open(fh: IO, kind: str, encoding: str) -> None:
     compressor = ' compressor="vtkZLibDataCompressor"' if encoding == "zlib" else ""
     fh.write('<?xml version="1.0"?>\n')
     fh.write(
@@ -88,16 +88,16 @@ def _file_open(fh: IO, kind: str, encoding: str) -> None:
     )
 
 
-def _fields(fh: IO, tag: str, data: Mapping[str, np.ndarray], encoding: str) -> None:
+def write_fields_block(fh: IO, tag: str, data: Mapping[str, np.ndarray], encoding: str) -> None:
     if not data:
         return
     fh.write(f"      <{tag}>\n")
     for key, arr in data.items():
-        _data_array(fh, key, arr, encoding, "        ")
+        write_data_array(fh, key, arr, encoding, "        ")
     fh.write(f"      </{tag}>\n")
 
 
-def _check_encoding(encoding: str) -> None:
+def check_encoding(encoding: str) -> None:
     if encoding not in ENCODINGS:
         raise ValueError(f"encoding {encoding!r}; allowed: {', '.join(ENCODINGS)}")
 
@@ -129,25 +129,25 @@ def write_vtu(
     Path
         The written file.
     """
-    _check_encoding(encoding)
-    cd = {k: _as_vtk_array(k, v, mesh.n_cells, "cell_data") for k, v in (cell_data or {}).items()}
+    check_encoding(encoding)
+    cd = {k: as_vtk_array(k, v, mesh.n_cells, "cell_data") for k, v in (cell_data or {}).items()}
     pd = {
-        k: _as_vtk_array(k, v, mesh.n_points, "point_data") for k, v in (point_data or {}).items()
+        k: as_vtk_array(k, v, mesh.n_points, "point_data") for k, v in (point_data or {}).items()
     }
     cells = vtk_cells(mesh)
     path = Path(path)
     with atomic_open(path) as fh:
-        _file_open(fh, "UnstructuredGrid", encoding)
+        write_file_open(fh, "UnstructuredGrid", encoding)
         fh.write("  <UnstructuredGrid>\n")
         fh.write(f'    <Piece NumberOfPoints="{mesh.n_points}" NumberOfCells="{mesh.n_cells}">\n')
-        _fields(fh, "PointData", pd, encoding)
-        _fields(fh, "CellData", cd, encoding)
+        write_fields_block(fh, "PointData", pd, encoding)
+        write_fields_block(fh, "CellData", cd, encoding)
         fh.write("      <Points>\n")
-        _data_array(fh, None, mesh.points, encoding, "        ")
+        write_data_array(fh, None, mesh.points, encoding, "        ")
         fh.write("      </Points>\n      <Cells>\n")
         for key in ("connectivity", "offsets", "types", "faces", "faceoffsets"):
             if key in cells:
-                _data_array(fh, key, cells[key], encoding, "        ")
+                write_data_array(fh, key, cells[key], encoding, "        ")
         fh.write("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n")
     logger.debug("wrote %s (%d cells, %d fields)", path, mesh.n_cells, len(cd) + len(pd))
     return path
@@ -185,7 +185,7 @@ def write_boundary_vtp(
     """
     from aajet.mesh.core import PATCH_TYPES
 
-    _check_encoding(encoding)
+    check_encoding(encoding)
     ni, nf = mesh.n_internal_faces, mesh.n_faces
     nb = nf - ni
     fpts = mesh.face_points[mesh.face_offsets[ni] : mesh.face_offsets[nf]]
@@ -199,20 +199,20 @@ def write_boundary_vtp(
         "face_id": np.arange(ni, nf, dtype=np.int64),
     }
     for k, v in (face_data or {}).items():
-        data[k] = _as_vtk_array(k, v, nb, "face_data")
+        data[k] = as_vtk_array(k, v, nb, "face_data")
     path = Path(path)
     with atomic_open(path) as fh:
-        _file_open(fh, "PolyData", encoding)
+        write_file_open(fh, "PolyData", encoding)
         names = ", ".join(f"{i}: {p.name} ({p.type})" for i, p in enumerate(mesh.patches))
         fh.write(f"  <!-- patch_id: {names.replace('--', '- -')} -->\n")
         fh.write("  <PolyData>\n")
         fh.write(f'    <Piece NumberOfPoints="{used.size}" NumberOfPolys="{nb}">\n')
-        _fields(fh, "CellData", data, encoding)
+        write_fields_block(fh, "CellData", data, encoding)
         fh.write("      <Points>\n")
-        _data_array(fh, None, np.ascontiguousarray(mesh.points[used]), encoding, "        ")
+        write_data_array(fh, None, np.ascontiguousarray(mesh.points[used]), encoding, "        ")
         fh.write("      </Points>\n      <Polys>\n")
-        _data_array(fh, "connectivity", conn.astype(np.int64), encoding, "        ")
-        _data_array(fh, "offsets", offsets, encoding, "        ")
+        write_data_array(fh, "connectivity", conn.astype(np.int64), encoding, "        ")
+        write_data_array(fh, "offsets", offsets, encoding, "        ")
         fh.write("      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n")
     logger.debug("wrote %s (%d boundary faces)", path, nb)
     return path
