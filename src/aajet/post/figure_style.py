@@ -1,0 +1,64 @@
+"""Common look and atomic PNG output of the post-processing figures.
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot state, Agg canvas),
+with readable fonts, and saved at 150 dpi through a temporary file and ``os.replace``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import matplotlib as mpl
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from aajet.mesh.io.atomic import atomic_open
+
+logger = logging.getLogger(__name__)
+
+DPI = 150
+#: Style applied while a figure is built.
+RC = {
+    "font.size": 11,
+    "axes.titlesize": 12,
+    "axes.labelsize": 11,
+    "legend.fontsize": 9,
+    "xtick.labelsize": 10,
+    "ytick.labelsize": 10,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "lines.linewidth": 1.6,
+    "lines.markersize": 5,
+}
+#: Metres → millimetres for radial and axial axes.
+MM = 1e3
+
+
+@contextlib.contextmanager
+def figure_style() -> Iterator[None]:
+    """Context in which figures get the package style."""
+    with mpl.rc_context(RC):
+        yield
+
+
+def new_figure(
+    nrows: int = 1, ncols: int = 1, width: float = 6.4, height: float = 4.2, **subplot_kw
+) -> tuple[Figure, list]:
+    """A constrained-layout figure and its axes as a flat list (inside :func:`figure_style`)."""
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, ncols, squeeze=False, **subplot_kw)
+    return fig, list(axes.ravel())
+
+
+def save_figure(fig: Figure, path: str | os.PathLike) -> Path:
+    """Write ``fig`` as PNG (150 dpi) atomically; returns the path."""
+    path = Path(path)
+    with atomic_open(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=DPI)
+    logger.info("wrote figure %s", path)
+    return path

@@ -1,0 +1,132 @@
+"""CSV tables of ``statistics/``: exit_plane.csv, free_jet_plane.csv, regions.csv, axial.csv.
+
+Column names carry their units (``r_m``, ``u_z_mean_m_per_s``, ``drag_magnitude_mean_N``); one
+header line, comma-separated, numbers with 10 significant digits, NaN as ``nan``. Files are
+written atomically (temporary file beside the target, then ``os.replace``).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from aajet.mesh.io.atomic import atomic_write_text
+from aajet.post.axial import AxialProfile
+from aajet.post.crossings import PlaneStatistics
+from aajet.post.gas_profiles import GasExitProfile
+
+
+def _cell(value: object) -> str:
+    if isinstance(value, str):
+        return value
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    return f"{float(value):.10g}"
+
+
+def write_csv(path: str | os.PathLike, columns: Mapping[str, Sequence]) -> Path:
+    """Write equal-length columns as CSV atomically; returns the path."""
+    names = list(columns)
+    cols = [list(np.asarray(columns[k]).tolist()) for k in names]
+    n = {len(c) for c in cols}
+    if len(n) > 1:
+        raise ValueError(
+            f"write_csv: columns differ in length: {dict(zip(names, n, strict=False))}"
+        )
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    for row in zip(*cols, strict=True):
+        buf.write(",".join(_cell(v) for v in row) + "\n")
+    atomic_write_text(path, buf.getvalue())
+    return Path(path)
+
+
+def plane_columns(stats: PlaneStatistics) -> dict[str, np.ndarray]:
+    """Per-radial-bin columns of one plane."""
+    b, v, c = stats.bins, stats.axial_velocity, stats.concentration
+    cols: dict[str, np.ndarray] = {
+        "r_inner_m": b.edges[:-1],
+        "r_outer_m": b.edges[1:],
+        "r_m": b.centres,
+        "count": v.count,
+        "u_z_mean_m_per_s": v.mean,
+        "u_z_std_m_per_s": v.std,
+        "u_z_sem_m_per_s": v.sem,
+        "u_z_fit_m_per_s": stats.fit(b.centres),
+        "number_flux_per_m2_per_s": c.flux,
+        "number_flux_sem_per_m2_per_s": c.flux_sem,
+        "area_pdf_per_m2": c.pdf,
+    }
+    t = stats.turbophoresis
+    nan = np.full(b.size, np.nan)
+    cols["u_r_mean_m_per_s"] = nan if t is None else t.radial_velocity_mean
+    cols["u_r_rms_m_per_s"] = nan if t is None else t.radial_velocity_rms
+    cols["u_r_rms_over_U_gc"] = nan if t is None else t.normalised_rms
+    cols["gstar_per_m"] = nan if t is None else t.gstar
+    return cols
+
+
+def write_plane_csv(path: str | os.PathLike, stats: PlaneStatistics) -> Path:
+    """``exit_plane.csv`` / ``free_jet_plane.csv``: one row per radial bin."""
+    return write_csv(path, plane_columns(stats))
+
+
+def write_regions_csv(path: str | os.PathLike, planes: Sequence[PlaneStatistics]) -> Path:
+    """``regions.csv``: one row per plane and region (1–3)."""
+    cols: dict[str, list] = {
+        k: [] for k in ("plane", "region", "r_inner_m", "r_outer_m", "count", "share", "share_sem")
+    }
+    for s in planes:
+        e = s.regions.edges
+        bounds = ((0.0, e[0]), (e[0], e[1]), (e[1], np.inf))
+        for i, (lo, hi) in enumerate(bounds):
+            cols["plane"].append(s.name)
+            cols["region"].append(i + 1)
+            cols["r_inner_m"].append(lo)
+            cols["r_outer_m"].append(hi)
+            cols["count"].append(int(s.regions.count[i]))
+            cols["share"].append(float(s.regions.fraction[i]))
+            cols["share_sem"].append(float(s.regions.fraction_sem[i]))
+    return write_csv(path, cols)
+
+
+def write_axial_csv(path: str | os.PathLike, profile: AxialProfile) -> Path:
+    """``axial.csv``: one row per axial bin."""
+    return write_csv(
+        path,
+        {
+            "z_inner_m": profile.edges[:-1],
+            "z_outer_m": profile.edges[1:],
+            "z_m": profile.centres,
+            "count": profile.count,
+            "u_z_mean_m_per_s": profile.axial_velocity_mean,
+            "u_z_std_m_per_s": profile.axial_velocity_std,
+            "drag_magnitude_mean_N": profile.drag_magnitude_mean,
+            "drag_z_mean_N": profile.drag_axial_mean,
+            "axis_count": profile.axis_count,
+            "axis_u_z_mean_m_per_s": profile.axis_velocity_mean,
+        },
+    )
+
+
+def write_gas_exit_csv(path: str | os.PathLike, gas: GasExitProfile) -> Path:
+    """``gas_exit.csv``: gas radial profiles at the exit plane, one row per bin."""
+    b = gas.bins
+    return write_csv(
+        path,
+        {
+            "r_m": b.centres,
+            "cells": gas.cells,
+            "u_z_m_per_s": gas.axial_velocity,
+            "speed_m_per_s": gas.speed,
+            "mach": gas.mach,
+            "density_kg_per_m3": gas.density,
+            "pressure_Pa": gas.pressure,
+            "k_m2_per_s2": gas.turbulent_kinetic_energy,
+            "epsilon_m2_per_s3": gas.dissipation_rate,
+        },
+    )

@@ -1,0 +1,134 @@
+"""Figures: axis labels carry units (checked on the Axes before saving); every plot_* function
+writes a non-empty PNG (smoke)."""
+
+import re
+
+import numpy as np
+import pytest
+
+from aajet.post import (
+    axial_profile,
+    axial_profile_figure,
+    concentration_figure,
+    gas_exit_figure,
+    gas_exit_profile,
+    plane_statistics,
+    plane_summary,
+    plot_axial_profile,
+    plot_concentration,
+    plot_gas_exit,
+    plot_radial_velocity,
+    plot_region_shares,
+    plot_theory_comparison,
+    plot_turbophoresis,
+    radial_velocity_figure,
+    region_shares_figure,
+    theory_comparison_figure,
+    turbophoresis_figure,
+)
+from aajet.theory.particle_velocity import centreline_velocity
+
+R, L = 0.14e-3, 7e-3
+UNIT = re.compile(r"\[[^\]]+\]")
+
+
+@pytest.fixture(scope="module")
+def results():
+    rng = np.random.default_rng(0)
+
+    def crossings(n, radius, seed):
+        g = np.random.default_rng(seed)
+        r = radius * np.sqrt(g.random(n))
+        phi = 2 * np.pi * g.random(n)
+        pos = np.column_stack([r * np.cos(phi), r * np.sin(phi), np.zeros(n)])
+        ur = (1 + 3 * (r / radius) ** 2) * g.standard_normal(n)
+        vel = np.column_stack([ur * np.cos(phi), ur * np.sin(phi), 90 * (1 - 0.5 * (r / R) ** 2)])
+        return {"time": 0.3e-3 + 1.2e-3 * g.random(n), "position": pos, "velocity": vel}
+
+    ex = plane_statistics(
+        crossings(3000, R, 1),
+        R,
+        name="exit",
+        z=L,
+        end_time=1.5e-3,
+        gas_centerline_exit_velocity=300.0,
+    )
+    jet = plane_statistics(
+        crossings(3000, 1.5 * R, 2),
+        R,
+        name="free_jet",
+        z=L + 0.5e-3,
+        outer_radius=2 * R,
+        end_time=1.5e-3,
+        gas_centerline_exit_velocity=300.0,
+    )
+    z = rng.uniform(0, L + 0.5e-3, 2000)
+    snap = {
+        "time": 1e-3,
+        "position": np.column_stack([0 * z, 0 * z, z]),
+        "velocity": np.column_stack([0 * z, 0 * z, 90 * np.sqrt(z / L)]),
+        "drag_force": np.column_stack([0 * z, 0 * z, 2e-6 * np.exp(-z / 2e-3)]),
+    }
+    ax = axial_profile([snap], z_max=L + 0.5e-3, nozzle_radius=R, nozzle_length=L)
+    g = (np.arange(-6, 6) + 0.5) * 25e-6
+    x, y = (a.ravel() for a in np.meshgrid(g, g))
+    c = np.vstack([np.column_stack([x, y, np.full(x.size, L + s)]) for s in (-20e-6, 20e-6)])
+    r2 = c[:, 0] ** 2 + c[:, 1] ** 2
+    n = len(c)
+    u = np.column_stack([np.zeros(n), np.zeros(n), 300 * (1 - r2 / (2 * R) ** 2)])
+    gas = gas_exit_profile(
+        c, np.full(n, 2.0), u, np.full(n, 1.9e5), 50 + 1e10 * r2, 1e8 * (1 + r2 / R**2), L, R
+    )
+    theory = centreline_velocity(
+        0.70e6, 293.15, 101325.0, 2 * R, L, 27e-6, 3950.0, free_jet_length=0.5e-3
+    )
+    return {"exit": ex, "jet": jet, "axial": ax, "gas": gas, "theory": theory}
+
+
+def builders(res):
+    cases = {"exit": res["exit"], "free jet": plane_summary(res["jet"])}
+    return {
+        "axial": lambda: axial_profile_figure(res["axial"]),
+        "theory": lambda: theory_comparison_figure(res["axial"], res["theory"], res["axial"]),
+        "radial_velocity": lambda: radial_velocity_figure([res["exit"], res["jet"]]),
+        "concentration": lambda: concentration_figure([res["exit"], res["jet"]]),
+        "regions": lambda: region_shares_figure(cases),
+        "turbophoresis": lambda: turbophoresis_figure([res["exit"], res["jet"]]),
+        "gas": lambda: gas_exit_figure({"0.60 MPa": res["gas"], "copy": res["gas"]}),
+    }
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["axial", "theory", "radial_velocity", "concentration", "regions", "turbophoresis", "gas"],
+)
+def test_axis_labels_carry_units_and_axes_have_data(results, name):
+    fig = builders(results)[name]()
+    axes = fig.axes
+    assert axes
+    xlabels = [a.get_xlabel() for a in axes if a.get_xlabel()]
+    assert xlabels, "no x label"
+    for a in axes:
+        assert UNIT.search(a.get_ylabel()), f"{name}: y label {a.get_ylabel()!r} without unit"
+        assert a.has_data()
+    for xl in xlabels:
+        assert UNIT.search(xl), f"{name}: x label {xl!r} without unit"
+    assert any(a.get_legend() is not None for a in axes)
+
+
+@pytest.mark.smoke
+def test_each_plot_function_writes_a_png(results, tmp_path):
+    r = results
+    paths = [
+        plot_axial_profile(r["axial"], tmp_path / "axial.png"),
+        plot_theory_comparison(r["axial"], r["theory"], tmp_path / "theory.png"),
+        plot_radial_velocity([r["exit"], r["jet"]], tmp_path / "radial.png"),
+        plot_concentration(r["exit"], tmp_path / "conc.png"),
+        plot_region_shares({"exit": r["exit"], "jet": r["jet"]}, tmp_path / "regions.png"),
+        plot_turbophoresis(r["exit"], tmp_path / "gstar.png"),
+        plot_gas_exit(r["gas"], tmp_path / "figures" / "gas.png"),
+    ]
+    for p in paths:
+        data = p.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+    assert not list(tmp_path.rglob(".*.tmp"))
