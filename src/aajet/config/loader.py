@@ -24,6 +24,10 @@ logger = logging.getLogger(__name__)
 _OVERRIDE_EXAMPLE = 'SECTION.KEY=VALUE, e.g. --set gas.inlet_total_pressure="0.43 MPa"'
 
 
+#: The case run when no case is named (``aajet run`` alone).
+DEFAULT_CASE = "quickstart"
+
+
 def bundled_case_names() -> list[str]:
     """Return the names of the case files shipped in the package (``aajet/cases/*.toml``)."""
     folder = resources.files("aajet").joinpath("cases")
@@ -213,9 +217,9 @@ def load_case(source: str | Path | None = None, overrides: Sequence[str] = ()) -
 
     Parameters
     ----------
-    source : ``None`` for the built-in defaults (the quickstart case); a path to a TOML case file
-        (merged over the defaults); or the name of a bundled case (``"quickstart"``), looked up in
-        ``aajet/cases/<name>.toml`` when it is not an existing file, has no path separator and
+    source : ``None`` for the default case of ``aajet run`` (the bundled ``quickstart``); a path
+        to a TOML case file (merged over the schema defaults, :class:`Case`); or the name of a
+        bundled case (``"quickstart"``), looked up in ``aajet/cases/<name>.toml`` when it is not an existing file, has no path separator and
         does not end in ``.toml``.
     overrides : ``"section.key=value"`` strings applied over the file (``--set`` options).
 
@@ -229,6 +233,8 @@ def load_case(source: str | Path | None = None, overrides: Sequence[str] = ()) -
     """
     data: dict[str, Any] = {}
     base_dir: Path | None = None
+    if source is None:
+        source = DEFAULT_CASE
     if source is not None:
         path = resolve_source(source)
         data = _read_toml(path)

@@ -7,13 +7,13 @@ import tomllib
 import pytest
 
 from aajet.cli import EXIT_INVALID_INPUT, EXIT_OK, main
-from aajet.config import Case, case_to_toml, load_case
+from aajet.config import case_to_toml, load_case
 
 
 def test_prints_the_resolved_default_case(capsys):
     assert main(["show-config"]) == EXIT_OK
     out = capsys.readouterr().out
-    assert out == case_to_toml(Case())
+    assert out == case_to_toml(load_case())
 
 
 def test_overrides_are_resolved_and_round_trip(tmp_path, capsys):

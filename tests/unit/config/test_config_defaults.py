@@ -30,9 +30,9 @@ def test_defaults_are_the_quickstart_in_si():
     assert case.output.every == 10e-6
 
 
-def test_load_without_source_and_bundled_quickstart_equal_the_defaults():
-    assert load_case() == Case()
-    assert load_case("quickstart") == Case()
+def test_load_without_source_is_the_bundled_quickstart():
+    assert load_case() == load_case("quickstart")
+    assert load_case().case.name == "quickstart"
 
 
 def test_unset_keys_resolve_from_others():

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import pytest
 import tomllib
+
+import pytest
 
 from aajet import __version__
 from aajet.config import Case, case_to_toml, load_case

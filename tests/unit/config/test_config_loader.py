@@ -117,7 +117,7 @@ def test_all_problems_of_a_file_are_reported_together(tmp_path):
 
 
 def test_bundled_case_lookup_and_unknown_name():
-    assert load_case("quickstart") == Case()
+    assert load_case("quickstart").case.name == "quickstart"
     with pytest.raises(ConfigError) as info:
         load_case("quickstrat")
     assert "(did you mean 'quickstart'?)" in str(info.value)
