@@ -219,8 +219,8 @@ def load_case(source: str | Path | None = None, overrides: Sequence[str] = ()) -
     ----------
     source : ``None`` for the default case of ``aajet run`` (the bundled ``quickstart``); a path
         to a TOML case file (merged over the schema defaults, :class:`Case`); or the name of a
-        bundled case (``"quickstart"``), looked up in ``aajet/cases/<name>.toml`` when it is not an existing file, has no path separator and
-        does not end in ``.toml``.
+        bundled case (``"quickstart"``), looked up in ``aajet/cases/<name>.toml`` when it is
+        not an existing file, has no path separator and does not end in ``.toml``.
     overrides : ``"section.key=value"`` strings applied over the file (``--set`` options).
 
     Returns
