@@ -1,0 +1,112 @@
+"""Append-only records of particles leaving the domain and crossing planes.
+
+Columns are growable arrays (amortised doubling), exported as dicts of numpy arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+class RecordTable:
+    """Columnar, append-only table.
+
+    Parameters
+    ----------
+    columns : dict name -> (trailing shape, dtype)
+        The columns.
+    """
+
+    def __init__(self, columns: dict[str, tuple[tuple[int, ...], type]]) -> None:
+        self._columns = dict(columns)
+        self._data = {name: np.zeros((16, *shape), dtype=dtype)
+                      for name, (shape, dtype) in self._columns.items()}  # fmt: skip
+        self._n = 0
+
+    def __len__(self) -> int:
+        return self._n
+
+    def append(self, **values: np.ndarray) -> None:
+        """Append k rows; every column must be given with k entries."""
+        if set(values) != set(self._columns):
+            raise ValueError(f"need columns {sorted(self._columns)}, got {sorted(values)}")
+        k = len(next(iter(values.values())))
+        need = self._n + k
+        for name, arr in self._data.items():
+            if arr.shape[0] < need:
+                cap = arr.shape[0]
+                while cap < need:
+                    cap *= 2
+                new = np.zeros((cap, *arr.shape[1:]), dtype=arr.dtype)
+                new[: self._n] = arr[: self._n]
+                self._data[name] = arr = new
+            arr[self._n : need] = values[name]
+        self._n = need
+
+    def column(self, name: str) -> np.ndarray:
+        """A read-only view of a column's rows."""
+        view = self._data[name][: self._n]
+        view.flags.writeable = False
+        return view
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Copies of all columns."""
+        return {name: arr[: self._n].copy() for name, arr in self._data.items()}
+
+    def load_dict(self, data: dict[str, np.ndarray]) -> None:
+        """Replace the rows by those of :meth:`to_dict`."""
+        self._n = 0
+        if len(data[next(iter(self._columns))]):
+            self.append(**{name: data[name] for name in self._columns})
+
+
+class RemovalRecorder(RecordTable):
+    """Particles that left the domain: id, time [s], position [m], velocity [m/s], patch.
+
+    ``patch`` indexes ``patch_names``; the last name, ``"lost"``, marks particles found
+    outside a watertight geometry.
+    """
+
+    def __init__(self, patch_names: Sequence[str]) -> None:
+        super().__init__({"id": ((), np.int64), "time": ((), np.float64),
+                          "position": ((3,), np.float64), "velocity": ((3,), np.float64),
+                          "patch": ((), np.int32)})  # fmt: skip
+        self.patch_names = (*patch_names, "lost")
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Columns plus ``patch_name`` (str per row)."""
+        out = super().to_dict()
+        out["patch_name"] = np.array([self.patch_names[p] for p in out["patch"]], dtype=str)
+        return out
+
+    def load_dict(self, data: dict[str, np.ndarray]) -> None:
+        """Replace the rows (``patch_name`` is ignored)."""
+        super().load_dict({k: v for k, v in data.items() if k != "patch_name"})
+
+
+class PlaneRecorder(RecordTable):
+    """Every crossing of a plane: id, time [s], position [m], velocity [m/s], direction.
+
+    Time and position are interpolated linearly to the crossing within the step; direction is
+    +1 along the normal, -1 against it.
+
+    Parameters
+    ----------
+    point : (3,) float
+        A point of the plane [m].
+    normal : (3,) float
+        Plane normal (normalised here).
+    name : str
+        Label, e.g. ``"exit"``.
+    """
+
+    def __init__(self, point: Sequence[float], normal: Sequence[float], name: str = "plane"):
+        super().__init__({"id": ((), np.int64), "time": ((), np.float64),
+                          "position": ((3,), np.float64), "velocity": ((3,), np.float64),
+                          "direction": ((), np.int8)})  # fmt: skip
+        self.point = np.asarray(point, dtype=np.float64)
+        nrm = np.asarray(normal, dtype=np.float64)
+        self.normal = nrm / np.linalg.norm(nrm)
+        self.name = name
