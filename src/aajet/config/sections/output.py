@@ -20,7 +20,15 @@ class OutputSection(Section):
         "", "results folder (relative to the working directory); empty: results/<case.name>"
     )
     every: float = quantity(
-        10e-6, TIME, "us", "interval between field/particle snapshots (ASSUMED)", gt=0.0, le=10.0
+        10e-6,
+        TIME,
+        "us",
+        "interval between particle snapshots and axial-statistics samples (ASSUMED)",
+        gt=0.0,
+        le=10.0,
+    )
+    fields_every: float = quantity(
+        0.1e-3, TIME, "ms", "interval between gas-field snapshots (~5 MB each)", gt=0.0, le=10.0
     )
     write_fields: bool = flag(True, "write gas fields (fields/*.vtu)")
     write_particles: bool = flag(True, "write particles (particles/*.vtp)")
