@@ -1,0 +1,448 @@
+"""``GasModel``: the volume-averaged compressible gas solver on an unstructured mesh.
+
+State ε·(ρ, ρu, ρE) and, with k–ε, ε·(ρk, ρε) per cell (:mod:`aajet.gas.state`); one right-hand
+side evaluation runs, in order: boundary states → least-squares gradients → limiter → eddy
+viscosity and wall functions → face fluxes → gather + stage update → primitives. Every kernel
+works on arrays preallocated here, so the time loop allocates nothing.
+
+Coupling hooks: :attr:`void_fraction` (ε, set with :meth:`set_void_fraction`),
+:attr:`momentum_source` [N/m³] and :attr:`energy_source` [W/m³] are plain arrays the coupling
+writes between steps; the primitive fields are read-only views.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from aajet.gas.boundary import WALL_ID, apply_boundary_conditions
+from aajet.gas.boundary.tables import boundary_tables
+from aajet.gas.face_fluxes import face_fluxes
+from aajet.gas.fluxes import flux_id
+from aajet.gas.gradients import lsq_gradients, temperature_gradient
+from aajet.gas.limiters import limiter_id, limiter_venkatakrishnan
+from aajet.gas.params import GasParams
+from aajet.gas.reductions import column_ranges, patch_sums
+from aajet.gas.state import N_FLOW, conserved_to_primitive, primitive_to_conserved
+from aajet.gas.stencil import Stencil
+from aajet.gas.time_step import local_time_steps, stages_of
+from aajet.gas.turbulence import k_epsilon
+from aajet.gas.turbulence.wall_functions import YPLUS_LAM, wall_cells, wall_function_update
+from aajet.gas.update import stage_update
+from aajet.mesh.core import Mesh
+
+logger = logging.getLogger(__name__)
+
+
+class GasModel:
+    """Compressible finite-volume gas solver (density based, cell centred).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh; patch types choose the boundary conditions (see :class:`GasParams`).
+    params : GasParams
+        Physical and numerical parameters.
+
+    Notes
+    -----
+    The state starts at the ambient pressure and temperature, at rest; use
+    :meth:`set_primitive` for other initial conditions.
+    """
+
+    def __init__(self, mesh: Mesh, params: GasParams | None = None) -> None:
+        self.mesh = mesh
+        self.params = params = params or GasParams()
+        self.stencil = st = Stencil.from_mesh(mesh)
+        self.turbulent = params.turbulent
+        self.n_var = N_FLOW + (k_epsilon.N_EQUATIONS if self.turbulent else 0)
+        n, nv, nf, nb = st.n_cells, self.n_var, st.n_faces, st.n_boundary
+        self._flux_id = flux_id(params.flux)
+        self._second_order = params.reconstruction == "linear"
+        self._limiter = limiter_id(params.limiter)
+        self._stages = stages_of(params.time_integration)
+        self._model_a = params.pressure_term == "model_a"
+
+        # state and primitives
+        self.q = np.zeros((n, nv))
+        self._q0 = np.zeros((n, nv))
+        self._w = np.zeros((n, nv))
+        self._temperature = np.zeros(n)
+        self._mu = np.zeros(n)
+        self._mu_t = np.zeros(n)
+        self._n_floored = np.zeros(n, dtype=np.int64)
+        self._thermo = np.array([
+            params.gamma, params.gas_constant, params.sutherland_reference_viscosity,
+            params.sutherland_reference_temperature, params.sutherland_constant,
+            *params.floors,
+        ])  # fmt: skip
+        # work arrays
+        self._grad = np.zeros((n, nv, 3))
+        self._grad_t = np.zeros((n, 3))
+        self._w_min = np.zeros((n, nv))
+        self._w_max = np.zeros((n, nv))
+        self._psi = np.ones((n, nv))
+        self._ghost = np.zeros((nb, nv))
+        self._w_face = np.zeros((nb, nv))
+        self._flux = np.zeros((nf, nv))
+        self._rhs = np.zeros((n, nv))
+        self._dt = np.zeros(n)
+        self._range2 = np.zeros(nv)
+        self._eps2_scale = (params.limiter_constant * st.h / st.length_ref) ** 3
+        #: keep the limiter values ψ of the last evaluation (steady convergence aid)
+        self.freeze_limiter = False
+        # coupling inputs
+        self._void = np.ones(n)
+        self._void_gradient = np.zeros((n, 3))
+        self._void_rate = np.zeros(n)
+        self._void_active = False
+        self._void_time = 0.0
+        self.momentum_source = np.zeros((n, 3))
+        self.energy_source = np.zeros(n)
+        # boundary conditions
+        self._setup_boundaries()
+        self.time = 0.0
+        self.iteration = 0
+        self.set_uniform(params.ambient_pressure, params.ambient_temperature)
+        logger.info(
+            "gas model on %s: %d cells, %s, %s, %s, %s",
+            mesh.name, n, params.flux, params.reconstruction, params.turbulence,
+            params.time_integration,
+        )  # fmt: skip
+
+    # ------------------------------------------------------------ set-up
+    def _setup_boundaries(self) -> None:
+        st = self.stencil
+        tables = boundary_tables(self.mesh, self.params)
+        self.bc_id, self.bc_data = tables.bc_id, tables.bc_data
+        self.bface_patch = tables.bface_patch
+        #: boundary condition of every patch (patch name → condition name)
+        self.boundary_conditions = tables.conditions
+        self._patch_sums = np.zeros((len(self.mesh.patches), self.n_var))
+        is_wall = (self.bc_id == WALL_ID) & self.turbulent
+        wc = wall_cells(st.bface_cell, st.d_dot_n[st.n_internal :], is_wall, st.n_cells)
+        self._wall_cells, self._wall_offsets, self._wall_bfaces = wc.cells, wc.offsets, wc.bfaces
+        self._wall_y, self._wall_eps_coef = wc.y, wc.eps_coef
+        self._mu_t_wall = np.zeros(st.n_boundary)
+        self._y_plus_wall = np.zeros(st.n_boundary)
+        self._production_wall = np.zeros(st.n_cells)
+
+    # ------------------------------------------------------------ state
+    def set_uniform(
+        self,
+        pressure: float,
+        temperature: float,
+        velocity: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        k: float | None = None,
+        epsilon: float | None = None,
+    ) -> None:
+        """Set a uniform state [Pa, K, m/s, m²/s², m²/s³] (k, ε: the ambient values)."""
+        n = self.stencil.n_cells
+        rho = pressure / (self.params.gas_constant * temperature)
+        u = np.broadcast_to(np.asarray(velocity, dtype=float), (n, 3))
+        self.set_primitive(np.full(n, rho), u, np.full(n, pressure), k, epsilon)
+
+    def set_primitive(
+        self,
+        density: np.ndarray,
+        velocity: np.ndarray,
+        pressure: np.ndarray,
+        k: np.ndarray | float | None = None,
+        epsilon: np.ndarray | float | None = None,
+    ) -> None:
+        """Set the state from primitive fields per cell [kg/m³, m/s (n, 3), Pa, m²/s², m²/s³]."""
+        n = self.stencil.n_cells
+        w = self._w
+        w[:, 0] = density
+        w[:, 1:4] = velocity
+        w[:, 4] = pressure
+        if self.turbulent:
+            p = self.params
+            w[:, 5] = p.ambient_turbulence_kinetic_energy if k is None else k
+            w[:, 6] = p.ambient_dissipation_rate if epsilon is None else epsilon
+        if np.any(w[:, 0] <= 0.0) or np.any(w[:, 4] <= 0.0) or w.shape[0] != n:
+            raise ValueError("density and pressure must be positive in every cell")
+        primitive_to_conserved(w, self._void, self.params.gamma, self.q)
+        self._update_primitives()
+
+    def get_state(self) -> dict[str, np.ndarray | float | int]:
+        """Copies of the state arrays for checkpoints (conserved q, ε, sources, time)."""
+        return {
+            "q": self.q.copy(),
+            "void_fraction": self._void.copy(),
+            "void_fraction_rate": self._void_rate.copy(),
+            "momentum_source": self.momentum_source.copy(),
+            "energy_source": self.energy_source.copy(),
+            "time": self.time,
+            "iteration": self.iteration,
+        }
+
+    def set_state(self, state: dict) -> None:
+        """Restore a state written by :meth:`get_state`."""
+        q = np.asarray(state["q"], dtype=np.float64)
+        if q.shape != self.q.shape:
+            raise ValueError(f"state q has shape {q.shape}, expected {self.q.shape}")
+        self.q[:] = q
+        if "void_fraction" in state:
+            rate = state.get("void_fraction_rate")
+            self._set_void(np.asarray(state["void_fraction"], dtype=np.float64), rate)
+        for key in ("momentum_source", "energy_source"):
+            if key in state:
+                getattr(self, key)[:] = state[key]
+        self.time = float(state.get("time", 0.0))
+        self.iteration = int(state.get("iteration", 0))
+        self._update_primitives()
+
+    def set_void_fraction(
+        self, void: np.ndarray, rate: np.ndarray | None = None, keep: str = "conserved"
+    ) -> None:
+        """Set the gas volume fraction ε per cell (between steps).
+
+        Parameters
+        ----------
+        void : (n_cells,) float in (0, 1]
+        rate : (n_cells,) float, optional
+            ∂ε/∂t [1/s] for the −p ∂ε/∂t work term; by default the change since the previous
+            call divided by the elapsed simulated time (0 on the first call).
+        keep : {"conserved", "primitive"}
+            ``conserved`` (coupled runs) keeps the gas mass, momentum and energy per cell, so
+            ρ = q₀/ε rises where particles take up volume; ``primitive`` keeps ρ, u, p
+            (initial conditions).
+        """
+        void = np.asarray(void, dtype=np.float64)
+        if void.shape != self._void.shape or np.any(void <= 0.0) or np.any(void > 1.0):
+            raise ValueError("void fraction must have one value in (0, 1] per cell")
+        if keep not in ("conserved", "primitive"):
+            raise ValueError(f"keep = {keep!r}; allowed: conserved, primitive")
+        if rate is None:
+            elapsed = self.time - self._void_time
+            rate = (void - self._void) / elapsed if elapsed > 0.0 else 0.0
+        self._set_void(void, rate)
+        if keep == "primitive":
+            primitive_to_conserved(self._w, self._void, self.params.gamma, self.q)
+        self._update_primitives()
+
+    def _set_void(self, void: np.ndarray, rate: np.ndarray | float | None) -> None:
+        st = self.stencil
+        self._void[:] = void
+        self._void_rate[:] = 0.0 if rate is None else rate
+        self._void_time = self.time
+        self._void_active = bool(np.any(void != 1.0)) or bool(np.any(self._void_rate != 0.0))
+        # ∇ε = (1/V) Σ_f s_cf ε_f S_f, ε_f the mean of the two cells (the cell's on the boundary)
+        ni = st.n_internal
+        eps_f = np.concatenate(
+            [0.5 * (void[st.owner[:ni]] + void[st.neighbour]), void[st.bface_cell]]
+        )
+        self._void_gradient[:] = st.gauss_gradient(eps_f)
+
+    def _update_primitives(self) -> None:
+        p = self.params
+        conserved_to_primitive(
+            self.q, self._void, p.gamma, p.gas_constant,
+            p.sutherland_reference_viscosity, p.sutherland_reference_temperature,
+            p.sutherland_constant, *p.floors, p.k_floor,
+            p.epsilon_floor, self._w, self._temperature, self._mu, self._n_floored,
+        )  # fmt: skip
+
+    # ------------------------------------------------------------ right-hand side
+    def _gradients(self) -> None:
+        """Boundary states and least-squares gradients of the current primitive state."""
+        st, p = self.stencil, self.params
+        w = self._w
+        apply_boundary_conditions(
+            w, self.bc_id, self.bc_data, st.bface_cell, st.normal, st.n_internal,
+            p.gamma, p.gas_constant, self._ghost, self._w_face,
+        )  # fmt: skip
+        lsq_gradients(
+            w, self._w_face, st.cf_offsets, st.cf_other, st.lsq_weights,
+            self._grad, self._w_min, self._w_max,
+        )  # fmt: skip
+
+    def _prepare_fluxes(self) -> None:
+        """Boundary states, gradients, limiter, μ_t, wall functions and face fluxes of the
+        current primitive state."""
+        st, p = self.stencil, self.params
+        w = self._w
+        self._gradients()
+        if self._second_order and self._limiter == 1 and not self.freeze_limiter:
+            column_ranges(w, self._range2)
+            limiter_venkatakrishnan(
+                w, self._grad, self._w_min, self._w_max, st.cf_offsets, st.r_cf,
+                self._eps2_scale, self._range2, self._psi,
+            )  # fmt: skip
+        if self.turbulent:
+            k_epsilon.eddy_viscosity(w, self._grad, p.realisability, self._mu_t)
+            if self._wall_cells.size:
+                wall_function_update(
+                    w, self._mu, self._wall_cells, self._wall_offsets, self._wall_bfaces,
+                    self._wall_y, st.normal, st.n_internal, self._mu_t_wall,
+                    self._y_plus_wall, self._production_wall,
+                )  # fmt: skip
+        if p.viscous:
+            temperature_gradient(w, self._grad, p.gas_constant, self._grad_t)
+        face_fluxes(
+            w, self._grad, self._psi, self._mu, self._mu_t, self._ghost, self._w_face,
+            self.bc_id, self._mu_t_wall, self._void, st.owner, st.neighbour,
+            st.normal, st.area, st.r_owner, st.r_neighbour, st.inv_dn, st.t_vec,
+            self._grad_t, self._flux_id, self._second_order, p.viscous, p.gamma,
+            p.gas_constant, p.cp, p.prandtl, p.turbulent_prandtl, k_epsilon.SIGMA_K,
+            k_epsilon.SIGMA_EPS, p.ausm_mach_cutoff, self._flux,
+        )  # fmt: skip
+
+    def _stage(self, a0: float, a1: float, b: float) -> None:
+        """One Runge–Kutta stage q ← a₀ q⁰ + a₁ q + b Δt R(q) with Δt = ``self._dt``."""
+        st, p = self.stencil, self.params
+        self._prepare_fluxes()
+        stage_update(
+            self.q, self._q0, self._flux, st.cf_offsets, st.cf_faces, st.cf_sign, st.volume,
+            self._dt, a0, a1, b, self._w, self._grad, self._mu_t, self._void,
+            self._void_gradient, self._void_rate, self.momentum_source, self.energy_source,
+            self._model_a, self._void_active, self._production_wall, self._wall_eps_coef,
+            p.k_floor, p.epsilon_floor, self._rhs, self._thermo, self._temperature, self._mu,
+            self._n_floored,
+        )  # fmt: skip
+
+    def _compute_local_dt(self, cfl: float) -> None:
+        st, p = self.stencil, self.params
+        local_time_steps(
+            self._w, self._mu, self._mu_t, self.turbulent, p.viscous, st.cf_offsets,
+            st.cf_faces, st.normal, st.area, st.volume, p.gamma, p.prandtl, cfl, self._dt,
+        )  # fmt: skip
+
+    def _advance(self) -> None:
+        """All stages of one step with the time steps in ``self._dt``."""
+        self._q0[:] = self.q
+        for a0, a1, b in self._stages:
+            self._stage(a0, a1, b)
+
+    def evaluate_residual(self) -> np.ndarray:
+        """Face fluxes and residual R(q) of the current state, without changing it (view)."""
+        self._q0[:] = self.q
+        self._dt[:] = 0.0
+        self._stage(1.0, 0.0, 0.0)
+        return self._rhs
+
+    # ------------------------------------------------------------ public stepping
+    def stable_time_step(self, cfl: float | None = None) -> float:
+        """Largest stable global time step [s] at CFL ``cfl`` (default ``params.cfl``)."""
+        self._compute_local_dt(self.params.cfl if cfl is None else cfl)
+        return float(self._dt.min())
+
+    def step(self, dt: float | None = None) -> float:
+        """Advance the state by one time-accurate step; returns the step used [s].
+
+        Parameters
+        ----------
+        dt : float, optional
+            Time step [s]; the acoustic CFL step :meth:`stable_time_step` by default.
+        """
+        if dt is None:
+            dt = self.stable_time_step()
+        self._dt.fill(dt)
+        self._advance()
+        self.time += dt
+        self.iteration += 1
+        return float(dt)
+
+    def solve_steady(self, **kwargs: object):  # noqa: ANN201 - see aajet.gas.steady
+        """Local time stepping to a steady state; see :func:`aajet.gas.steady.solve_steady`."""
+        from aajet.gas.steady import solve_steady
+
+        return solve_steady(self, **kwargs)
+
+    # ------------------------------------------------------------ diagnostics
+    def patch_fluxes(self) -> dict[str, np.ndarray]:
+        """Flux of every conserved variable out through each patch [per s], from the last
+        right-hand side evaluation (mass flow rate [kg/s] in column 0)."""
+        patch_sums(self._flux, self.stencil.n_internal, self.bface_patch, self._patch_sums)
+        return {p.name: self._patch_sums[i].copy() for i, p in enumerate(self.mesh.patches)}
+
+    def mass_flow_rates(self) -> dict[str, float]:
+        """Mass flow rate out through each patch [kg/s] (negative = inflow)."""
+        return {name: float(v[0]) for name, v in self.patch_fluxes().items()}
+
+    # ------------------------------------------------------------ fields
+    @property
+    def void_fraction(self) -> np.ndarray:
+        """Gas volume fraction ε per cell (read-only view; set with :meth:`set_void_fraction`)."""
+        return self._view(self._void)
+
+    @property
+    def density(self) -> np.ndarray:
+        """Gas density ρ [kg/m³] (read-only view)."""
+        return self._view(self._w[:, 0])
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Gas velocity u (n, 3) [m/s] (read-only view)."""
+        return self._view(self._w[:, 1:4])
+
+    @property
+    def pressure(self) -> np.ndarray:
+        """Static pressure p [Pa] (read-only view)."""
+        return self._view(self._w[:, 4])
+
+    @property
+    def temperature(self) -> np.ndarray:
+        """Static temperature T [K] (read-only view)."""
+        return self._view(self._temperature)
+
+    @property
+    def viscosity(self) -> np.ndarray:
+        """Molecular viscosity μ [Pa s] (read-only view)."""
+        return self._view(self._mu)
+
+    @property
+    def eddy_viscosity(self) -> np.ndarray:
+        """Turbulent viscosity μ_t [Pa s] (zeros when laminar)."""
+        return self._view(self._mu_t)
+
+    @property
+    def k(self) -> np.ndarray:
+        """Turbulent kinetic energy k [m²/s²] (zeros when laminar)."""
+        return self._view(self._w[:, 5]) if self.turbulent else np.zeros(self.stencil.n_cells)
+
+    @property
+    def epsilon(self) -> np.ndarray:
+        """Turbulent dissipation rate ε [m²/s³] (zeros when laminar)."""
+        return self._view(self._w[:, 6]) if self.turbulent else np.zeros(self.stencil.n_cells)
+
+    @property
+    def mach(self) -> np.ndarray:
+        """Local Mach number |u|/a [-] (new array)."""
+        a = np.sqrt(self.params.gamma * self._w[:, 4] / self._w[:, 0])
+        return np.linalg.norm(self._w[:, 1:4], axis=1) / a
+
+    @property
+    def pressure_gradient(self) -> np.ndarray:
+        """Least-squares cell gradient ∇p (n, 3) [Pa/m] of the current state (recomputed)."""
+        self._gradients()
+        return self._view(self._grad[:, 4, :])
+
+    @property
+    def y_plus(self) -> np.ndarray:
+        """y⁺ = C_μ^¼ k^½ y/ν per cell, y the wall distance (wall cells: the wall-function y⁺
+        of their wall faces, averaged); zeros when laminar."""
+        if not self.turbulent:
+            return np.zeros(self.stencil.n_cells)
+        nu = self._mu / self._w[:, 0]
+        out = k_epsilon.C_MU**0.25 * np.sqrt(self._w[:, 5]) * self.mesh.wall_distance / nu
+        if self._wall_cells.size:
+            sums = np.add.reduceat(self._y_plus_wall[self._wall_bfaces], self._wall_offsets[:-1])
+            out[self._wall_cells] = sums / np.diff(self._wall_offsets)
+        return out
+
+    @property
+    def n_floored(self) -> int:
+        """Cells whose density or pressure was raised to the floor in the last conversion."""
+        return int(self._n_floored.sum())
+
+    @staticmethod
+    def _view(a: np.ndarray) -> np.ndarray:
+        v = a.view()
+        v.setflags(write=False)
+        return v
+
+    #: y⁺ below which the wall function is laminar (ν_t,w = 0)
+    YPLUS_LAM = YPLUS_LAM
