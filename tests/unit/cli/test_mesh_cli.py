@@ -23,8 +23,9 @@ def _json_run(capsys, argv):
     return code, json.loads(lines[0])
 
 
-def test_mesh_json_default_case(tmp_path, capsys):
-    code, stats = _json_run(capsys, ["mesh", "--json", "--out", str(tmp_path)])
+def test_mesh_json_paper_case(tmp_path, capsys):
+    """The paper's mesh (zhu2021_baseline): about 57,744 cells (the quickstart is coarser)."""
+    code, stats = _json_run(capsys, ["mesh", "zhu2021_baseline", "--json", "--out", str(tmp_path)])
     assert code == 0
     for key in KEYS:
         assert key in stats, key

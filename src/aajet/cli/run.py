@@ -1,0 +1,137 @@
+"""``aajet run [CASE] [--set KEY=VALUE ...] [--out DIR] [--gas-only] [--max-iterations N]``.
+
+Without ``--gas-only``: the AAJ study of the case (:func:`aajet.study.run_case`): mesh → steady
+gas (cached) → coupled gas–particle transient with injection at the inlet → statistics,
+figures and ``report.md``. No CASE runs the bundled ``quickstart``.
+
+With ``--gas-only``: build the case's mesh, iterate the gas to its steady state with a progress
+bar (iteration, density residual, mass-flow imbalance) and write to DIR (default: the case's
+output directory) ``fields/gas_steady.vtu`` + ``fields/gas.pvd``, ``statistics/
+gas_centerline.csv``, ``statistics/gas_exit_profile.csv``, ``statistics/gas_summary.json`` and
+``case.resolved.toml``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+from typing import Any
+
+from aajet.cli import EXIT_FAILURE, EXIT_OK
+from aajet.cli._case import add_case_arguments, case_from_args
+
+logger = logging.getLogger(__name__)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``run`` sub-command."""
+    parser = subparsers.add_parser(
+        "run",
+        help="run a case: the coupled AAJ study, or with --gas-only the gas steady state",
+        description="Run a case (default: the bundled quickstart): mesh, steady gas (cached), "
+        "coupled gas-particle transient, statistics, figures and report. --gas-only iterates "
+        "the compressible gas flow to its steady state and writes fields and statistics.",
+    )
+    add_case_arguments(parser)
+    parser.add_argument(
+        "--gas-only", action="store_true", help="solve the gas flow only, to its steady state"
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", default=None, help="output folder (default: results/<case>)"
+    )
+    parser.add_argument(
+        "--max-iterations", type=int, default=None, metavar="N",
+        help="iteration limit of the steady gas solve (default: gas.steady_max_iterations)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--gas-cache", metavar="DIR", default=None,
+        help="cache of steady gas states (default: <DIR>/../.gas_cache)",
+    )  # fmt: skip
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the case; 0 on success, 1 on a run-time failure, 2 on invalid input."""
+    case = case_from_args(args)
+    out = Path(args.out) if args.out else Path(case.output_directory)
+    progress = not args.no_progress
+    from aajet.simulation import SimulationError
+
+    try:
+        if args.gas_only:
+            summary = run_gas_only(case, out, args.max_iterations, progress=progress)
+            _print_gas_summary(summary, out)
+        else:
+            from aajet.study import run_case
+
+            summary = run_case(case, out, args.gas_cache, progress, args.max_iterations)
+            _print_run_summary(summary, out)
+    except SimulationError as error:
+        print(f"aajet run: the run failed: {error}; outputs so far are in {out}", file=sys.stderr)
+        return EXIT_FAILURE
+    except (ValueError, OSError) as error:
+        print(f"aajet run: {error}", file=sys.stderr)
+        return EXIT_FAILURE
+    return EXIT_OK
+
+
+def run_gas_only(
+    case: Any, out: Path, max_iterations: int | None = None, progress: bool = True
+) -> dict[str, Any]:
+    """Steady gas solution of ``case`` written to ``out``; returns the summary dictionary."""
+    from aajet import __version__
+    from aajet.config import case_to_toml
+    from aajet.mesh import build_mesh
+    from aajet.mesh.io.atomic import atomic_write_text
+    from aajet.study.gas_outputs import write_gas_outputs
+    from aajet.study.gas_stage import solve_gas
+
+    mesh = build_mesh(case.mesh)
+    model, summary = solve_gas(case, mesh, max_iterations=max_iterations, progress=progress)
+    write_gas_outputs(model, case, out, summary)
+    atomic_write_text(out / "case.resolved.toml", f"# aajet {__version__}\n" + case_to_toml(case))
+    return summary
+
+
+def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
+    state = "converged" if s["converged"] else "NOT converged"
+    print(
+        f"gas steady state {state} after {s['iterations']} iterations "
+        f"(residual {s['residual']:.2e}, imbalance {s['mass_flow_imbalance']:.2e}), "
+        f"{s['cells']:,} cells, {s['wall_time_s']:.1f} s"
+    )
+    print(
+        f"  air mass flow {s['air_mass_flow_rate'] * 1e3:.4f} g/s; exit Mach "
+        f"{s['nozzle_exit_mach_mean']:.3f} (area mean), {s['nozzle_exit_mach_mass_mean']:.3f} "
+        f"(mass mean), {s['nozzle_exit_centerline_mach']:.3f} (axis); exit pressure "
+        f"{s['nozzle_exit_pressure_mean'] / 1e3:.1f} kPa; max Mach {s['max_mach']:.2f}"
+    )
+    print(f"  results in {out}")
+
+
+def _fmt(value: Any, scale: float = 1.0, digits: int = 1) -> str:
+    return "n/a" if value is None else f"{value * scale:.{digits}f}"
+
+
+def _print_run_summary(s: dict[str, Any], out: Path) -> None:
+    print(
+        f"run {s['status']}: {s['simulated_time_s'] * 1e3:.3f} ms simulated in "
+        f"{s['wall_time_s']:.0f} s; particles injected {s['particles_injected']}, in the "
+        f"domain {s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
+        f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s"
+    )
+    for plane in ("exit_plane", "free_jet_plane"):
+        p = s.get(plane)
+        if not p:
+            continue
+        shares = ", ".join(_fmt(x, 100, 0) for x in p["region_shares"])
+        print(
+            f"  {plane.replace('_', ' ')}: {p['crossings']} crossings, mean axial velocity "
+            f"{_fmt(p['mean_axial_velocity'])} m/s, centreline "
+            f"{_fmt(p['centerline_axial_velocity'])} m/s, regions 1/2/3 {shares} %, "
+            f"G*max {_fmt(p['gstar_max'], 1, 3)} 1/m"
+        )
+    print(f"  report: {out / 'report.md'}")

@@ -1,0 +1,9 @@
+"""The AAJ study: one case end to end (mesh → steady gas → coupled run → statistics → report).
+
+Sits at the top of the library (with ``sweep``), above simulation, io, post and theory.
+"""
+
+from aajet.study.gas_stage import gas_cache_key, solve_gas, steady_gas
+from aajet.study.pipeline import run_case
+
+__all__ = ["gas_cache_key", "run_case", "solve_gas", "steady_gas"]
