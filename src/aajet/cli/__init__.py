@@ -52,6 +52,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     level = (logging.WARNING, logging.INFO, logging.DEBUG)[min(args.verbose, 2)]
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    # the run log (log.txt) lowers the aajet logger to INFO; the terminal keeps its own level
+    for handler in logging.getLogger().handlers:
+        handler.setLevel(level)
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_INVALID_INPUT
