@@ -48,8 +48,10 @@ def radial_velocity_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) 
                 color=f"C{i}",
                 label=_label(p),
             )
-            if np.isfinite(p.fit.coefficients).all():
-                r = np.linspace(0.0, b.edges[-1], 200)
+            sampled = np.flatnonzero(v.count > 0)
+            if np.isfinite(p.fit.coefficients).all() and sampled.size:
+                # the fit is drawn over the sampled radii only (no extrapolation)
+                r = np.linspace(0.0, b.edges[sampled[-1] + 1], 200)
                 ax.plot(
                     r * MM,
                     p.fit(r),

@@ -91,7 +91,7 @@ def write_results(
     )  # fmt: skip
     jet_stats = plane_statistics(
         jet_crossings, radius, name="free_jet", z=jet_z, statistics_start=t_stat,
-        end_time=t_end, outer_radius=0.5 * float(case.mesh.free_jet_width),
+        end_time=t_end, outer_radius=2.0 * radius,
         gas_centerline_exit_velocity=ugc,
     )  # fmt: skip
     axial = axial_profile(
