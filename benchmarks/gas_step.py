@@ -5,7 +5,8 @@ least-squares reconstruction with the Venkatakrishnan limiter, k–ε with wall 
 SSP-RK3, acoustic CFL time step) on 1 thread and on 2 threads, the share of time per kernel,
 and optionally (``--steady``) the wall time to reach the steady state of the default case.
 
-A cell-step is one cell advanced by one full time step (all Runge–Kutta stages).
+A cell-step is one cell advanced by one full time step (all Runge–Kutta stages). Rates are the
+best of 3 runs (the least disturbed by other processes on a shared machine) with the mean.
 
     python benchmarks/gas_step.py [--steps 30] [--cell-size 25e-6] [--steady] [--json]
 
@@ -60,11 +61,15 @@ def kernel_calls(m: GasModel) -> dict[str, object]:
         "lsq_gradients": lambda: lsq_gradients(
             w, m._w_face, st.cf_offsets, st.cf_other, st.lsq_weights, m._grad, m._w_min,
             m._w_max),
-        "limiter": lambda: (column_ranges(w, m._range2), limiter_venkatakrishnan(
-            w, m._grad, m._w_min, m._w_max, st.cf_offsets, st.r_cf, m._eps2_scale,
-            m._range2, m._psi)),
-        "temperature_gradient": lambda: temperature_gradient(w, m._grad, p.gas_constant, m._grad_t),
+        "limiter": lambda: (
+            column_ranges(w, m._range2),
+            limiter_venkatakrishnan(
+                w, m._grad, m._w_min, m._w_max, st.cf_offsets, st.r_cf, m._eps2_scale,
+                m._range2, m._psi,
+            ),
+        ),
         "eddy_viscosity": lambda: k_epsilon.eddy_viscosity(w, m._grad, p.realisability, m._mu_t),
+        "temperature_gradient": lambda: temperature_gradient(w, m._grad, p.gas_constant, m._grad_t),
         "wall_functions": lambda: wall_function_update(
             w, m._mu, m._wall_cells, m._wall_offsets, m._wall_bfaces, m._wall_y, st.normal,
             st.n_internal, m._mu_t_wall, m._y_plus_wall, m._production_wall),
@@ -85,24 +90,32 @@ def kernel_calls(m: GasModel) -> dict[str, object]:
 
 
 def time_kernels(m: GasModel, repeat: int) -> dict[str, float]:
+    """Best time of ``repeat`` calls of every kernel [s] (the best is the least disturbed by
+    other processes on a shared machine)."""
     calls = kernel_calls(m)
     m._dt.fill(0.0)
     out = {}
     for name, fn in calls.items():
         fn()
-        t0 = time.perf_counter()
+        best = float("inf")
         for _ in range(repeat):
+            t0 = time.perf_counter()
             fn()
-        out[name] = (time.perf_counter() - t0) / repeat
+            best = min(best, time.perf_counter() - t0)
+        out[name] = best
     return out
 
 
-def cell_steps_per_second(m: GasModel, steps: int) -> float:
+def cell_steps_per_second(m: GasModel, steps: int, repeats: int = 3) -> tuple[float, float]:
+    """(best, mean) cell-steps per second over ``repeats`` runs of ``steps`` steps."""
     m.step()  # compile / warm up
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        m.step()
-    return m.stencil.n_cells * steps / (time.perf_counter() - t0)
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            m.step()
+        rates.append(m.stencil.n_cells * steps / (time.perf_counter() - t0))
+    return max(rates), sum(rates) / len(rates)
 
 
 def main() -> None:
@@ -124,13 +137,15 @@ def main() -> None:
           f"{model.params.time_integration}")  # fmt: skip
     for threads in (1, 2):
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-        rate = cell_steps_per_second(model, args.steps)
-        kernels = time_kernels(model, max(3, args.steps // 3))
+        rate, mean = cell_steps_per_second(model, args.steps)
+        kernels = time_kernels(model, max(5, args.steps // 3))
         total = sum(kernels.values())
-        result[f"cell_steps_per_second_{threads}_thread{'s' if threads > 1 else ''}"] = rate
+        key = f"cell_steps_per_second_{threads}_thread{'s' if threads > 1 else ''}"
+        result[key] = rate
+        result[key + "_mean"] = mean
         result[f"kernel_share_{threads}"] = {k: v / total for k, v in kernels.items()}
-        print(f"{threads} thread(s): {rate:,.0f} cell-steps/s "
-              f"({rate * 3:,.0f} cell-stage evaluations/s)")  # fmt: skip
+        print(f"{threads} thread(s): {rate:,.0f} cell-steps/s best of 3 runs of {args.steps} "
+              f"steps (mean {mean:,.0f}); kernel times, best of repeats:")  # fmt: skip
         for k, v in sorted(kernels.items(), key=lambda kv: -kv[1]):
             print(f"   {k:16s} {v * 1e3:8.3f} ms/call  {100 * v / total:5.1f} %")
     result["numba_threading_layer"] = numba.threading_layer()

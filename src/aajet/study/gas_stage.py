@@ -69,8 +69,10 @@ def gas_summary(
     shock = first_shock_cell(cl, nozzle_length)
     p = model.params
     diameter = 2.0 * exit_radius
-    # Crist, Sherman & Glass (AIAA J. 4 (1966) 68) Mach-disk distance, physics.md §6
-    mach_disk = 0.67 * diameter * math.sqrt(p.inlet_total_pressure / p.ambient_pressure)
+    # Crist, Sherman & Glass (AIAA J. 4 (1966) 68) Mach-disk distance from the exit total
+    # pressure p₀e (physics.md §6): x_M ≈ 0.67 d_n √(p₀e/p_amb)
+    p0_exit = plane["total_pressure_mass_mean"]
+    mach_disk = 0.67 * diameter * math.sqrt(p0_exit / p.ambient_pressure)
     return {
         "air_mass_flow_rate": inflow,
         "outflow_mass_flow_rate": outflow,
@@ -81,6 +83,7 @@ def gas_summary(
         "nozzle_exit_centerline_velocity": float(prof["u_z"][axis].mean()),
         "nozzle_exit_velocity_mean": plane["velocity_area_mean"],
         "nozzle_exit_pressure_mean": plane["pressure_area_mean"],
+        "nozzle_exit_total_pressure_mean": p0_exit,
         "nozzle_exit_mass_flow_rate": plane["mass_flow_rate"],
         "max_mach": float(model.mach.max()),
         "centerline_first_mach_maximum_from_exit": shock["first_mach_maximum"],
