@@ -32,6 +32,10 @@ from aajet.theory.particle_velocity import centreline_velocity
 
 logger = logging.getLogger(__name__)
 
+#: "Centreline" particle velocity: the mean over crossings with r′ < this fraction of the nozzle
+#: radius (a quarter: 6 % of the section, so that short runs still have samples there).
+CENTERLINE_RADIUS = 0.25
+
 
 def theory_curve(case: Case) -> Any:
     """The 1-D reference (Fanno gas + Li-type particle model, spec §4) for ``case``."""
@@ -87,12 +91,12 @@ def write_results(
     ugc = gas_exit.gas_centerline_exit_velocity
     exit_stats = plane_statistics(
         exit_crossings, radius, name="exit", z=length, statistics_start=t_stat, end_time=t_end,
-        gas_centerline_exit_velocity=ugc,
+        gas_centerline_exit_velocity=ugc, centerline_radius=CENTERLINE_RADIUS * radius,
     )  # fmt: skip
     jet_stats = plane_statistics(
         jet_crossings, radius, name="free_jet", z=jet_z, statistics_start=t_stat,
         end_time=t_end, outer_radius=2.0 * radius,
-        gas_centerline_exit_velocity=ugc,
+        gas_centerline_exit_velocity=ugc, centerline_radius=CENTERLINE_RADIUS * radius,
     )  # fmt: skip
     axial = axial_profile(
         snapshots, z_max=length + jet_length, nozzle_radius=radius, nozzle_length=length,
