@@ -8,13 +8,19 @@ checks are callbacks attached by the layers above (``aajet.study``), each on a
 Failure handling: a health check raises :class:`SimulationError` (naming the time, step, cell or
 particle and the quantity); the loop stops, runs the ``on_failure`` callbacks (for example a
 final checkpoint of the last good state) and reports the failure in its result. A
-``KeyboardInterrupt`` (Ctrl-C) runs the ``on_interrupt`` callbacks and returns cleanly.
+``KeyboardInterrupt`` (Ctrl-C) runs the ``on_interrupt`` callbacks and returns cleanly. With
+``defer_interrupt=True`` (main thread only) a first Ctrl-C lets the current step finish, so that
+the state seen by ``on_interrupt`` is consistent; a second one interrupts at once. The attribute
+:attr:`Simulation.in_step` tells the callbacks whether the interrupt came in the middle of a
+step (the model state is then not usable).
 """
 
 from __future__ import annotations
 
 import logging
 import math
+import signal
+import threading
 import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -53,8 +59,14 @@ class SimulationError(RuntimeError):
         self.where = where
         self.time = time
         self.step = step
-        at = f" at {where}" if where else ""
-        super().__init__(f"{quantity}{at} (simulated time {time:.6e} s, step {step})")
+        #: Appended to the message, e.g. where the checkpoint of the last good state is.
+        self.note = ""
+        super().__init__(quantity, where, time, step)
+
+    def __str__(self) -> str:
+        at = f" at {self.where}" if self.where else ""
+        note = f"; {self.note}" if self.note else ""
+        return f"{self.quantity}{at} (simulated time {self.time:.6e} s, step {self.step}){note}"
 
 
 @dataclass
@@ -73,6 +85,9 @@ class Schedule:
         Also fire once when the loop ends (completed, interrupted or failed).
     next_time : float
         Next simulated time it fires (state, restored on restart).
+    last_fired : float
+        Simulated time it last fired (NaN: never); the end-of-run call is skipped when it
+        already fired at that time, so that an output is not taken twice.
     """
 
     interval: float | None = None
@@ -80,6 +95,7 @@ class Schedule:
     start: float = 0.0
     at_end: bool = False
     next_time: float = field(default=math.nan)
+    last_fired: float = field(default=math.nan)
     _next_wall: float = field(default=math.nan, repr=False)
 
     def __post_init__(self) -> None:
@@ -101,6 +117,7 @@ class Schedule:
 
     def mark(self, sim_time: float, wall: float) -> None:
         """Record that the schedule fired."""
+        self.last_fired = sim_time
         if self.interval is not None:
             while self.next_time <= sim_time * (1.0 + 1e-12):
                 self.next_time += self.interval
@@ -153,6 +170,16 @@ class Simulation:
         after the loop whatever the outcome (after the other two).
     max_steps : int, optional
         Safety stop (the run counts as completed when reached).
+    defer_interrupt : bool
+        In the main thread, a first SIGINT (Ctrl-C) stops the loop after the current step
+        instead of inside it; a second one raises at once.
+
+    Attributes
+    ----------
+    step_count : int
+        Steps taken since t = 0 (set it when restarting from a checkpoint).
+    in_step : bool
+        True while ``model.step()`` runs (an interrupt seen with it True came mid-step).
     """
 
     def __init__(
@@ -165,6 +192,7 @@ class Simulation:
         on_interrupt: Sequence[Callback] = (),
         on_finish: Sequence[Callback] = (),
         max_steps: int | None = None,
+        defer_interrupt: bool = False,
     ) -> None:
         if not end_time > 0.0:
             raise ValueError(f"end_time must be > 0 s, got {end_time}")
@@ -176,6 +204,9 @@ class Simulation:
         self.on_interrupt = list(on_interrupt)
         self.on_finish = list(on_finish)
         self.max_steps = max_steps
+        self.defer_interrupt = defer_interrupt
+        self.in_step = False
+        self._interrupt_requested = False
         self.step_count = 0
         self.last_dt = 0.0
         self.error: SimulationError | None = None
@@ -206,22 +237,44 @@ class Simulation:
     def _fire_at_end(self) -> None:
         wall = _time.perf_counter()
         for schedule, callback in self.callbacks:
-            if schedule.at_end:
+            if schedule.at_end and (schedule.interval is None or schedule.last_fired != self.time):
                 callback(self)
                 schedule.mark(self.time, wall)
+
+    def _install_interrupt_handler(self):
+        """SIGINT handler deferring the first Ctrl-C to the end of the step; returns the old."""
+        self._interrupt_requested = False
+        if not self.defer_interrupt or threading.current_thread() is not threading.main_thread():
+            return None
+
+        def handler(signum, frame):  # noqa: ARG001
+            if self._interrupt_requested or not self.in_step:
+                raise KeyboardInterrupt
+            self._interrupt_requested = True
+            logger.warning("Ctrl-C: stopping after the current step (again to stop at once)")
+
+        try:
+            return signal.signal(signal.SIGINT, handler)
+        except ValueError:  # not the main interpreter thread
+            return None
 
     def run(self) -> SimulationResult:
         """Step until ``end_time`` (or a failure / interrupt); return how it ended."""
         self.wall_start = _time.perf_counter()
         steps_before = self.step_count
         status = "completed"
+        previous_handler = self._install_interrupt_handler()
         try:
             self._fire_due()  # outputs due at the start time (t = 0 or the restart time)
             while not self._finished():
+                self.in_step = True
                 self.last_dt = float(self.model.step())
+                self.in_step = False
                 self.step_count += 1
                 for check in self.checks:
                     check(self)
+                if self._interrupt_requested:
+                    raise KeyboardInterrupt
                 self._fire_due()
         except SimulationError as error:
             status = "failed"
@@ -240,6 +293,9 @@ class Simulation:
             )
             for callback in self.on_interrupt:
                 callback(self)
+        finally:
+            if previous_handler is not None:
+                signal.signal(signal.SIGINT, previous_handler)
         if status == "completed":
             self._fire_at_end()
         for callback in self.on_finish:

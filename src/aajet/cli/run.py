@@ -9,6 +9,18 @@ bar (iteration, density residual, mass-flow imbalance) and write to DIR (default
 output directory) ``fields/gas_steady.vtu`` + ``fields/gas.pvd``, ``statistics/
 gas_centerline.csv``, ``statistics/gas_exit_profile.csv``, ``statistics/gas_summary.json`` and
 ``case.resolved.toml``.
+
+With ``--resume``: continue the coupled run of the case in DIR from its newest valid checkpoint
+(``DIR/checkpoints/``, written every ``output.checkpoint_every`` of simulated time, on a
+failure and on Ctrl-C); the results equal those of an uninterrupted run. ``run.end_time`` and
+the ``[output]`` settings may differ from the checkpointed run, nothing else (exit code 2
+otherwise, as for a missing checkpoint).
+
+Exit codes: 0 completed; 1 the run failed (non-finite or negative gas density or pressure, a
+particle outside the mesh, an exploding contact: the message names the time, step, cell or
+particle and the quantity, and a checkpoint of the last good state is written); 2 invalid
+input or no compatible checkpoint to resume; 130 interrupted by Ctrl-C (a checkpoint of the
+state is written and the message says how to resume).
 """
 
 from __future__ import annotations
@@ -19,10 +31,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from aajet.cli import EXIT_FAILURE, EXIT_OK
+from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
 from aajet.cli._case import add_case_arguments, case_from_args
 
 logger = logging.getLogger(__name__)
+
+#: Exit code of a run stopped by Ctrl-C (128 + SIGINT, the shell convention).
+EXIT_INTERRUPTED = 130
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -50,16 +65,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="cache of steady gas states (default: <DIR>/../.gas_cache)",
     )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--resume", action="store_true",
+        help="continue the coupled run in DIR from its newest valid checkpoint",
+    )  # fmt: skip
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the case; 0 on success, 1 on a run-time failure, 2 on invalid input."""
+    """Run the case; 0 completed, 1 run-time failure, 2 invalid input, 130 interrupted."""
     case = case_from_args(args)
     out = Path(args.out) if args.out else Path(case.output_directory)
     progress = not args.no_progress
+    from aajet.io.checkpoint import CheckpointError
     from aajet.simulation import SimulationError
 
+    if args.resume and args.gas_only:
+        print("aajet run: --resume continues a coupled run; not with --gas-only", file=sys.stderr)
+        return EXIT_INVALID_INPUT
     try:
         if args.gas_only:
             summary = run_gas_only(case, out, args.max_iterations, progress=progress)
@@ -67,11 +90,20 @@ def run(args: argparse.Namespace) -> int:
         else:
             from aajet.study import run_case
 
-            summary = run_case(case, out, args.gas_cache, progress, args.max_iterations)
+            summary = run_case(
+                case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume
+            )
             _print_run_summary(summary, out)
     except SimulationError as error:
         print(f"aajet run: the run failed: {error}; outputs so far are in {out}", file=sys.stderr)
         return EXIT_FAILURE
+    except CheckpointError as error:
+        print(f"aajet run: cannot resume: {error}", file=sys.stderr)
+        return EXIT_INVALID_INPUT
+    except KeyboardInterrupt as error:
+        text = str(error) or f"interrupted; continue with 'aajet run CASE --resume --out {out}'"
+        print(f"aajet run: {text}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except (ValueError, OSError) as error:
         print(f"aajet run: {error}", file=sys.stderr)
         return EXIT_FAILURE

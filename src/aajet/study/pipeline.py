@@ -12,9 +12,11 @@ the DEM plane recorders.
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +35,7 @@ from aajet.io import (
 )
 from aajet.mesh import build_mesh
 from aajet.simulation import Schedule, Simulation, SimulationError
+from aajet.study import checkpointing
 from aajet.study.gas_outputs import write_gas_outputs
 from aajet.study.gas_stage import steady_gas
 from aajet.study.results import write_results
@@ -72,30 +75,190 @@ class _Progress:
             self.bar.close()
 
 
-def _health_check(every: int):
-    """A check of the gas and particle state every ``every`` steps (raises SimulationError)."""
+#: Health checks (and the in-memory copy of the last good state) every this many steps.
+HEALTH_CHECK_EVERY = 50
+
+#: A contact whose overlap exceeds this fraction of the (smaller) particle diameter stops the
+#: run: the time step is too large for the impact velocities (the contact "explodes").
+MAX_OVERLAP_RATIO = 0.2
+
+
+def _point(x: np.ndarray) -> str:
+    """``(x, y, z)`` with 6 significant digits."""
+    return "(" + ", ".join(f"{float(v):.6g}" for v in x) + ")"
+
+
+def _largest_overlap(particles: Any) -> tuple[float, int, str]:
+    """(overlap / diameter, particle index, "wall" or "pair") of the deepest contact now.
+
+    Wall overlaps come from the last force evaluation of the DEM (``wall_new_overlap`` of the
+    ``wall_count`` merged contacts); pair overlaps are computed from the positions of the
+    pairs of the neighbour list.
+    """
+    s, nl = particles.state, particles.neighbors
+    n = s.n
+    best, where, kind = 0.0, -1, "wall"
+    if n == 0:
+        return best, where, kind
+    count = np.asarray(s.wall_count[:n])
+    if count.max(initial=0) > 0:
+        slots = np.arange(s.wall_new_overlap.shape[1])[None, :] < count[:, None]
+        overlap = np.where(slots, s.wall_new_overlap[:n], 0.0).max(axis=1)
+        ratio = overlap / (2.0 * s.radius[:n])
+        i = int(np.argmax(ratio))
+        best, where = float(ratio[i]), i
+    n_rows = min(n, len(nl.row_start) - 1, int(getattr(nl, "n_built", n)))
+    if n_rows > 0:
+        starts = np.asarray(nl.row_start[: n_rows + 1], dtype=np.int64)
+        n_pairs = int(starts[-1])
+        if n_pairs > 0:
+            i = np.repeat(np.arange(n_rows), np.diff(starts))
+            j = np.asarray(nl.pair_j[:n_pairs], dtype=np.int64)
+            ok = j < n
+            i, j = i[ok], j[ok]
+            dist = np.linalg.norm(s.position[i] - s.position[j], axis=1)
+            rsum = s.radius[i] + s.radius[j]
+            ratio = (rsum - dist) / (2.0 * np.minimum(s.radius[i], s.radius[j]))
+            if ratio.size:
+                k = int(np.argmax(ratio))
+                if ratio[k] > best:
+                    best, where, kind = float(ratio[k]), int(i[k]), "pair"
+    return best, where, kind
+
+
+def health_check(model: Any, max_overlap_ratio: float = MAX_OVERLAP_RATIO) -> None:
+    """Check the gas and particle state of ``model``; raise SimulationError on a failure.
+
+    Checked: finite, positive gas density and pressure; finite particle positions and
+    velocities; every particle inside the gas mesh (a particle outside that was not removed
+    has tunnelled through a wall); contact overlaps below ``max_overlap_ratio`` × diameter.
+
+    Parameters
+    ----------
+    model : CoupledModel
+        The coupled model, between two steps.
+    max_overlap_ratio : float
+        Largest admissible overlap / diameter of a particle–wall or particle–particle contact.
+
+    Raises
+    ------
+    SimulationError
+        Naming the quantity and the cell or particle (id and position).
+    """
+    gas = model.gas
+    for name in ("density", "pressure"):
+        field = np.asarray(getattr(gas, name))
+        bad = np.flatnonzero(~np.isfinite(field) | (field <= 0.0))
+        if bad.size:
+            c = int(bad[0])
+            where = f"cell {c} at {_point(gas.mesh.cell_centres[c])} m"
+            raise SimulationError(
+                f"non-positive or non-finite gas {name} ({float(field[c])!r})", where
+            )
+    p = model.particles
+    n = p.n
+    if not n:
+        return
+    s = p.state
+
+    def particle(i: int) -> str:
+        return f"particle id {int(s.ids[i])} at {_point(s.position[i])} m"
+
+    for name in ("position", "velocity"):
+        bad = np.flatnonzero(~np.all(np.isfinite(getattr(s, name)[:n]), axis=1))
+        if bad.size:
+            raise SimulationError(f"non-finite particle {name}", particle(int(bad[0])))
+    from aajet.coupling.locate import locate_particles
+
+    host = locate_particles(model.locator, s.position[:n], s.host_cell[:n].copy()).host
+    bad = np.flatnonzero(host < 0)
+    if bad.size:
+        raise SimulationError(
+            f"{bad.size} particle(s) outside the gas mesh (tunnelled through a wall; "
+            "reduce particles.time_step)", particle(int(bad[0])),
+        )  # fmt: skip
+    ratio, i, kind = _largest_overlap(p)
+    if ratio > max_overlap_ratio:
+        raise SimulationError(
+            f"{kind} contact overlap {ratio:.3g} × diameter > {max_overlap_ratio:g} (the "
+            "contact exploded; reduce particles.time_step)", particle(i),
+        )  # fmt: skip
+
+
+class _RunCheckpoints:
+    """Checkpoints of the coupled run: periodic, last good state, failure and interrupt."""
+
+    def __init__(
+        self,
+        out: Path,
+        case: Case,
+        model: Any,
+        schedules: dict[str, Schedule],
+        snapshots: list,
+        case_toml: str,
+        fingerprint: str,
+        gas_info: dict,
+    ) -> None:
+        self.case, self.model, self.schedules = case, model, schedules
+        self.snapshots, self.case_toml, self.fingerprint = snapshots, case_toml, fingerprint
+        self.gas_info = gas_info
+        self.manager = checkpointing.checkpoint_manager(out, case.output.keep_checkpoints)
+        self.last_good: dict[str, Any] | None = None
+        self.last_written: Path | None = None
+
+    def capture(self, sim: Simulation) -> dict[str, Any]:
+        return checkpointing.capture_state(
+            self.model, sim.step_count, self.schedules, self.snapshots, self.case_toml,
+            self.fingerprint, self.gas_info,
+        )  # fmt: skip
+
+    def write_state(self, state: dict[str, Any]) -> Path:
+        clock = state["clock"]
+        self.last_written = self.manager.write(
+            state, clock["time"], clock["step"], case_name=self.case.case.name,
+            fingerprint=self.fingerprint,
+        )  # fmt: skip
+        return self.last_written
+
+    def periodic(self, sim: Simulation) -> None:
+        """Checkpoint of the current state (its own schedule marked first)."""
+        self.schedules["checkpoint"].mark(sim.time, time.perf_counter())
+        self.write_state(self.capture(sim))
+
+    def remember(self, sim: Simulation) -> None:
+        """In-memory copy of the state, taken after a successful health check."""
+        self.last_good = self.capture(sim)
+
+    def on_failure(self, sim: Simulation) -> None:
+        if self.last_good is None:
+            logger.error("no good state to checkpoint (the run failed before the first check)")
+            return
+        path = self.write_state(self.last_good)
+        clock = self.last_good["clock"]
+        logger.error("checkpoint of the last good state (t = %.6e s, step %d): %s",
+                     clock["time"], clock["step"], path)  # fmt: skip
+
+    def on_interrupt(self, sim: Simulation) -> None:
+        if sim.in_step:  # interrupted inside a step: the current state is half updated
+            if self.last_good is None:
+                logger.warning("interrupted inside the first steps: no checkpoint written")
+                return
+            path = self.write_state(self.last_good)
+        else:
+            path = self.write_state(self.capture(sim))
+        logger.warning("interrupted: checkpoint %s written; continue with 'aajet run CASE "
+                       "--resume --out %s'", path, self.manager.directory.parent)  # fmt: skip
+
+
+def _health_check(every: int, checkpoints: _RunCheckpoints | None = None):
+    """Check of the state every ``every`` steps; keeps the last good state in memory."""
 
     def check(sim: Simulation) -> None:
         if sim.step_count % every:
             return
-        gas = sim.model.gas
-        rho = np.asarray(gas.density)
-        p = np.asarray(gas.pressure)
-        for name, field in (("density", rho), ("pressure", p)):
-            bad = np.flatnonzero(~np.isfinite(field) | (field <= 0.0))
-            if bad.size:
-                c = int(bad[0])
-                where = f"cell {c} at {tuple(np.round(gas.mesh.cell_centres[c], 9))} m"
-                raise SimulationError(
-                    f"non-positive or non-finite gas {name} ({field[c]!r})", where
-                )
-        n = sim.model.particles.n
-        if n:
-            v = sim.model.particles.state.velocity[:n]
-            bad = np.flatnonzero(~np.all(np.isfinite(v), axis=1))
-            if bad.size:
-                pid = int(sim.model.particles.state.ids[bad[0]])
-                raise SimulationError("non-finite particle velocity", f"particle id {pid}")
+        health_check(sim.model)
+        if checkpoints is not None:
+            checkpoints.remember(sim)
 
     return check
 
@@ -106,6 +269,8 @@ def run_case(
     gas_cache_dir: Path | str | None = None,
     progress: bool = False,
     max_gas_iterations: int | None = None,
+    resume: bool = False,
+    checks: Sequence[Callable[[Simulation], None]] = (),
 ) -> dict[str, Any]:
     """Run the AAJ study of ``case`` into ``out_dir``; return the summary dictionary.
 
@@ -122,6 +287,13 @@ def run_case(
         Progress bars on stderr.
     max_gas_iterations : int, optional
         Limit of the steady gas solve (default ``gas.steady_max_iterations``).
+    resume : bool
+        Continue from the newest valid checkpoint in ``<out_dir>/checkpoints`` (of the same
+        case, see :func:`aajet.study.checkpointing.resume_fingerprint`) instead of starting at
+        t = 0; the results are those of an uninterrupted run.
+    checks : sequence of callable
+        Extra checks called after every coupled step, before the health check (monitoring,
+        tests); they may raise :class:`SimulationError` or ``KeyboardInterrupt``.
 
     Returns
     -------
@@ -131,21 +303,38 @@ def run_case(
     Raises
     ------
     SimulationError
-        When the coupled run fails (after the outputs of the last good state are written).
+        When the coupled run fails (after the outputs and a checkpoint of the last good state
+        are written).
+    KeyboardInterrupt
+        On Ctrl-C, after a checkpoint is written (resume with ``resume=True``).
+    aajet.io.checkpoint.CheckpointError
+        With ``resume``: no valid checkpoint, or one of another case.
     """
     t_start = time.perf_counter()
     out = Path(out_dir) if out_dir is not None else Path(case.output_directory)
+    case_toml = case_to_toml(case)
+    fingerprint = checkpointing.resume_fingerprint(case)
+    restart: dict[str, Any] | None = None
+    if resume:
+        _, restart = checkpointing.find_resume_checkpoint(out, case, case.output.keep_checkpoints)
     run_dir = RunDirectory(out)
-    run_dir.write_resolved_case(f"# aajet {__version__}\n" + case_to_toml(case))
+    run_dir.write_resolved_case(f"# aajet {__version__}\n" + case_toml)
     handler = attach_log_file(out)
     cache = Path(gas_cache_dir) if gas_cache_dir is not None else out.parent / ".gas_cache"
     progress_bar: _Progress | None = None
     try:
-        logger.info("aajet %s: case %s into %s", __version__, case.case.name, out)
+        logger.info("aajet %s: case %s into %s%s", __version__, case.case.name, out,
+                    " (resumed)" if restart else "")  # fmt: skip
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)
-        gas, gas_info = steady_gas(case, mesh, cache, max_gas_iterations, progress)
-        write_gas_outputs(gas, case, out, gas_info)
+        if restart is None:
+            gas, gas_info = steady_gas(case, mesh, cache, max_gas_iterations, progress)
+            write_gas_outputs(gas, case, out, gas_info)
+        else:
+            from aajet.gas import GasModel, GasParams
+
+            gas = GasModel(mesh, GasParams.from_config(case))
+            gas_info = json.loads(str(restart["gas_info"]))
         model = CoupledModel.from_case(case, mesh, gas)
         length = float(case.mesh.nozzle_length)
         jet_length = float(case.mesh.free_jet_length)
@@ -158,6 +347,25 @@ def run_case(
             PlaneRecorder((0.0, 0.0, jet_z), (0.0, 0.0, 1.0), "free_jet_plane")
         )
         snapshots: list[dict[str, Any]] = []
+        schedules = {"sample": Schedule(interval=case.output.every, at_end=True)}
+        if case.output.write_particles:
+            schedules["particles"] = Schedule(interval=case.output.every, at_end=True)
+        if case.output.write_fields:
+            schedules["fields"] = Schedule(interval=case.output.fields_every, at_end=True)
+        if case.output.checkpoint_every > 0.0:
+            schedules["checkpoint"] = Schedule(
+                interval=case.output.checkpoint_every, start=case.output.checkpoint_every
+            )
+        step_count = 0
+        restart_time: float | None = None
+        if restart is not None:
+            step_count, restored = checkpointing.restore_state(restart, model, schedules)
+            snapshots.extend(restored)
+            restart_time = float(model.time)
+            logger.info("resumed at t = %.6e s (step %d, %d snapshots)",
+                        restart_time, step_count, len(snapshots))  # fmt: skip
+        checkpoints = _RunCheckpoints(out, case, model, schedules, snapshots, case_toml,
+                                      fingerprint, gas_info)  # fmt: skip
         callbacks: list[tuple[Schedule, Any]] = []
 
         def sample(sim: Simulation) -> None:
@@ -171,9 +379,9 @@ def run_case(
                 "diameter": p.state.diameter[:n].copy(),
             })  # fmt: skip
 
-        callbacks.append((Schedule(interval=case.output.every, at_end=True), sample))
+        callbacks.append((schedules["sample"], sample))
         if case.output.write_particles:
-            particle_series = ParticleSeriesWriter(out)
+            particle_series = ParticleSeriesWriter(out, restart_time=restart_time)
 
             def write_particles(sim: Simulation) -> None:
                 snap = snapshots[-1]
@@ -182,9 +390,9 @@ def run_case(
                     "diameter": snap["diameter"],
                 })  # fmt: skip
 
-            callbacks.append((Schedule(interval=case.output.every, at_end=True), write_particles))
+            callbacks.append((schedules["particles"], write_particles))
         if case.output.write_fields:
-            field_series = FieldSeriesWriter(out, basename="fields")
+            field_series = FieldSeriesWriter(out, basename="fields", restart_time=restart_time)
             from aajet.gas.diagnostics import cell_fields
 
             def write_fields(sim: Simulation) -> None:
@@ -192,16 +400,31 @@ def run_case(
                 data["void_fraction"] = np.asarray(model.gas.void_fraction).copy()
                 field_series.write(sim.time, mesh, data)
 
-            callbacks.append(
-                (Schedule(interval=case.output.fields_every, at_end=True), write_fields)
-            )
+            callbacks.append((schedules["fields"], write_fields))
+        if "checkpoint" in schedules:
+            callbacks.append((schedules["checkpoint"], checkpoints.periodic))
         progress_bar = _Progress(case.run.end_time, progress)
         callbacks.append((Schedule(wall_interval=0.5, at_end=True), progress_bar))
-        sim = Simulation(model, case.run.end_time, callbacks=callbacks, checks=[_health_check(50)])
+        sim = Simulation(
+            model, case.run.end_time, callbacks=callbacks,
+            checks=[*checks, _health_check(HEALTH_CHECK_EVERY, checkpoints)],
+            on_failure=[checkpoints.on_failure], on_interrupt=[checkpoints.on_interrupt],
+            defer_interrupt=True,
+        )  # fmt: skip
+        sim.step_count = step_count
+        if restart is None or step_count == 0:
+            health_check(model)  # the initial state
+        checkpoints.remember(sim)
         result = sim.run()
         progress_bar.close()
         logger.info("coupled run %s at t = %.6e s after %d steps (%.1f s)",
-                    result.status, result.time, result.steps, result.wall_time_s)  # fmt: skip
+                    result.status, result.time, sim.step_count, result.wall_time_s)  # fmt: skip
+        if result.status == "interrupted":
+            raise KeyboardInterrupt(
+                f"interrupted at simulated time {result.time:.6e} s (step {sim.step_count}); "
+                f"checkpoint {checkpoints.last_written}; continue with "
+                f"'aajet run CASE --resume --out {out}'"
+            )
         summary = write_results(
             case, out, model, gas_info, exit_rec.to_dict(), jet_rec.to_dict(), jet_z, snapshots,
             run={
@@ -209,11 +432,17 @@ def run_case(
                 "simulated_time_s": result.time,
                 "wall_time_s": time.perf_counter() - t_start,
                 "coupled_wall_time_s": result.wall_time_s,
-                "steps": result.steps,
+                "steps": sim.step_count,
+                "resumed_from_time_s": restart_time,
             },
         )  # fmt: skip
         if result.status == "failed":
-            raise result.error
+            error = result.error
+            if checkpoints.last_written is not None and checkpoints.last_good is not None:
+                clock = checkpoints.last_good["clock"]
+                error.note = (f"checkpoint of the last good state (t = {clock['time']:.6e} s, "
+                              f"step {clock['step']}): {checkpoints.last_written}")  # fmt: skip
+            raise error
         return summary
     finally:
         if progress_bar is not None:
