@@ -235,7 +235,6 @@ def test_resume_of_a_finished_run_changes_nothing(reference):
     assert read_pvd(out / "particles.pvd") == read_pvd(reference["out"] / "particles.pvd")
 
 
-@pytest.mark.slow
 def test_sigkill_at_random_moments_always_resumes(reference):
     """``aajet run`` killed (SIGKILL) at random moments, 5 times, each time continued with
     ``--resume`` when a checkpoint exists: every checkpoint file present is valid (atomic
