@@ -32,7 +32,7 @@ RUN_COLUMNS = (
     ("air_mass_flow_rate", "air_mass_flow_rate_kg_per_s"),
 )
 LABELS = {
-    "gas.inlet_total_pressure": "Inlet total pressure p0",
+    "gas.inlet_total_pressure": "Inlet pressure p_g (as set; gauge by default)",
     "particles.mass_flow_rate": "Abrasive mass flow rate",
     "particles.diameter": "Particle diameter",
     "mesh.nozzle_diameter": "Nozzle diameter",
