@@ -352,9 +352,14 @@ def run_case(
             schedules["particles"] = Schedule(interval=case.output.every, at_end=True)
         if case.output.write_fields:
             schedules["fields"] = Schedule(interval=case.output.fields_every, at_end=True)
-        if case.output.checkpoint_every > 0.0:
+        sim_every = case.output.checkpoint_every
+        wall_every = case.output.checkpoint_wall_every
+        if sim_every > 0.0 or wall_every > 0.0:
+            # on simulated time, on wall-clock time, or on both (whichever comes first)
             schedules["checkpoint"] = Schedule(
-                interval=case.output.checkpoint_every, start=case.output.checkpoint_every
+                interval=sim_every if sim_every > 0.0 else None,
+                wall_interval=wall_every if wall_every > 0.0 else None,
+                start=sim_every,
             )
         step_count = 0
         restart_time: float | None = None

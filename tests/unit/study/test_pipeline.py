@@ -58,3 +58,30 @@ def test_run_writes_every_output(tmp_path, capsys):
     again = json.loads((tmp_path / "again" / "statistics" / "summary.json").read_text())
     assert again["gas_steady_state"]["from_cache"] is True
     assert again["air_mass_flow_rate"] == summary["air_mass_flow_rate"]
+
+
+def test_checkpoints_on_a_wall_clock_schedule(tmp_path):
+    """``output.checkpoint_wall_every`` alone (simulated-time checkpoints off) still writes
+    valid checkpoints while the run goes on, keeping the newest ``keep_checkpoints``."""
+    from aajet.io import CheckpointManager
+
+    out = tmp_path / "wall"
+    args = [
+        "run",
+        "--out",
+        str(out),
+        *TINY,
+        "--set",
+        'output.checkpoint_every="0 s"',
+        "--set",
+        'output.checkpoint_wall_every="0.05 s"',
+        "--set",
+        "output.keep_checkpoints=2",
+    ]
+    assert main(args) == 0
+    manager = CheckpointManager(out / "checkpoints", keep_last=2)
+    files = manager.files()
+    assert 1 <= len(files) <= 2
+    latest = manager.latest_valid()
+    assert latest is not None
+    assert 0.0 < manager.read_header(latest).time <= 4e-6 * (1 + 1e-9)

@@ -35,4 +35,7 @@ class OutputSection(Section):
     checkpoint_every: float = quantity(
         0.1e-3, TIME, "ms", "interval between checkpoints; 0: none", ge=0.0, le=10.0
     )
+    checkpoint_wall_every: float = quantity(
+        0.0, TIME, "min", "wall-clock interval between checkpoints; 0: none", ge=0.0, le=1e6
+    )
     keep_checkpoints: int = integer(3, "number of most recent checkpoints kept", ge=1)
