@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import base64
 import xml.etree.ElementTree as ET
-import zlib
 
 import meshio
 import numpy as np
@@ -12,41 +10,6 @@ import pytest
 
 from aajet.mesh import box_mesh, mesh_from_cells
 from aajet.mesh.io import write_boundary_vtp, write_pvd, write_vtu
-
-DTYPES = {"Float64": "<f8", "Int64": "<i8", "Int32": "<i4", "UInt8": "u1", "Float32": "<f4"}
-
-
-def decode(da: ET.Element, compressed: bool) -> np.ndarray:
-    """Decode one DataArray (ascii, or zlib base64 with UInt64 headers)."""
-    dtype = np.dtype(DTYPES[da.get("type")])
-    text = (da.text or "").strip()
-    if da.get("format") == "ascii":
-        values = np.array(text.split(), dtype=dtype)
-    else:
-        assert compressed
-        n_blocks = int(np.frombuffer(base64.b64decode(text[:12])[:8], "<u8")[0])
-        n_header = 8 * (3 + n_blocks)
-        n_chars = 4 * ((n_header + 2) // 3)
-        header = np.frombuffer(base64.b64decode(text[:n_chars]), "<u8")
-        data = base64.b64decode(text[n_chars:])
-        raw, pos = b"", 0
-        for size in header[3:]:
-            raw += zlib.decompress(data[pos : pos + int(size)])
-            pos += int(size)
-        assert len(raw) == (n_blocks - 1) * header[1] + header[2]
-        values = np.frombuffer(raw, dtype)
-    ncomp = int(da.get("NumberOfComponents", "1"))
-    return values.reshape(-1, ncomp) if ncomp > 1 else values
-
-
-def parse(path) -> tuple[ET.Element, dict[str, np.ndarray]]:
-    root = ET.parse(path).getroot()
-    compressed = root.get("compressor") == "vtkZLibDataCompressor"
-    arrays = {}
-    for parent in root.iter():
-        for da in parent.findall("DataArray"):
-            arrays[f"{parent.tag}/{da.get('Name')}"] = decode(da, compressed)
-    return root, arrays
 
 
 def mixed_mesh():
@@ -113,14 +76,14 @@ def test_hex_vtu_roundtrip(tmp_path, encoding):
     assert not list(tmp_path.glob(".*tmp"))
 
 
-def test_hex_order_after_renumbering(tmp_path):
+def test_hex_order_after_renumbering(tmp_path, vtk_parser):
     """Hex reconstruction from faces holds when owners/neighbours were swapped and faces flipped."""
     from aajet.mesh.renumber import renumber_cells
 
     m = box_mesh([0, 0, 0], [4e-4, 3e-4, 2e-4], [4, 3, 2])
     m = renumber_cells(m, np.random.default_rng(1).permutation(m.n_cells))
     write_vtu(m, tmp_path / "r.vtu")
-    _, a = parse(tmp_path / "r.vtu")
+    _, a = vtk_parser(tmp_path / "r.vtu")
     assert np.all(a["Cells/types"] == 12)
     vol = native_cell_volumes(
         m.points, a["Cells/connectivity"], a["Cells/offsets"], a["Cells/types"]
@@ -128,10 +91,10 @@ def test_hex_order_after_renumbering(tmp_path):
     np.testing.assert_allclose(vol, m.cell_volumes, rtol=1e-12)
 
 
-def test_tet_vtu(tmp_path):
+def test_tet_vtu(tmp_path, vtk_parser):
     m = tet_mesh()
     write_vtu(m, tmp_path / "t.vtu", cell_data={"v": m.cell_volumes})
-    _, a = parse(tmp_path / "t.vtu")
+    _, a = vtk_parser(tmp_path / "t.vtu")
     assert np.array_equal(a["Cells/types"], [10, 10])
     vol = native_cell_volumes(
         m.points, a["Cells/connectivity"], a["Cells/offsets"], a["Cells/types"]
@@ -140,11 +103,11 @@ def test_tet_vtu(tmp_path):
     assert np.array_equal(a["CellData/v"], m.cell_volumes)
 
 
-def test_polyhedra_in_mixed_mesh(tmp_path):
+def test_polyhedra_in_mixed_mesh(tmp_path, vtk_parser):
     m = mixed_mesh()
     assert m.n_cells == 3
     write_vtu(m, tmp_path / "m.vtu", cell_data={"id": np.arange(3)})
-    root, a = parse(tmp_path / "m.vtu")
+    root, a = vtk_parser(tmp_path / "m.vtu")
     piece = root.find("UnstructuredGrid/Piece")
     assert piece.get("NumberOfCells") == "3" and piece.get("NumberOfPoints") == "11"
     types = a["Cells/types"]
@@ -170,14 +133,14 @@ def test_polyhedra_in_mixed_mesh(tmp_path):
     assert np.array_equal(a["CellData/id"], np.arange(3))
 
 
-def test_boundary_vtp(tmp_path):
+def test_boundary_vtp(tmp_path, vtk_parser):
     sides = {"z_min": ("inlet", "inlet"), "z_max": ("outlet", "outlet")}
     m = box_mesh([0, 0, 0], [1, 1, 2], [2, 2, 3], sides=sides)
     nb = m.n_faces - m.n_internal_faces
     write_boundary_vtp(
         m, tmp_path / "b.vtp", face_data={"area": m.face_areas[m.n_internal_faces :]}
     )
-    root, a = parse(tmp_path / "b.vtp")
+    root, a = vtk_parser(tmp_path / "b.vtp")
     assert root.find("PolyData/Piece").get("NumberOfPolys") == str(nb)
     counts = np.bincount(a["CellData/patch_id"], minlength=len(m.patches))
     assert counts.tolist() == [p.size for p in m.patches]

@@ -1,4 +1,4 @@
-"""Helpers for the io tests: decode VTK XML DataArrays (ascii, or zlib base64, UInt64 headers)."""
+"""Shared test helpers: decode VTK XML DataArrays (ascii, or zlib base64, UInt64 headers)."""
 
 from __future__ import annotations
 
