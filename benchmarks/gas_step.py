@@ -6,7 +6,8 @@ SSP-RK3, acoustic CFL time step) on 1 thread and on 2 threads, the share of time
 and optionally (``--steady``) the wall time to reach the steady state of the default case.
 
 A cell-step is one cell advanced by one full time step (all Runge–Kutta stages). Rates are the
-best of 3 runs (the least disturbed by other processes on a shared machine) with the mean.
+median of 5 runs (the machines are shared and noisy), with the best run beside it; kernel
+times are medians of repeated calls.
 
     python benchmarks/gas_step.py [--steps 30] [--cell-size 25e-6] [--steady] [--json]
 
@@ -20,6 +21,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import time
 
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
@@ -29,9 +31,8 @@ import numba  # noqa: E402
 from aajet.gas import GasModel, GasParams  # noqa: E402
 from aajet.gas.boundary import apply_boundary_conditions  # noqa: E402
 from aajet.gas.face_fluxes import face_fluxes  # noqa: E402
-from aajet.gas.gradients import lsq_gradients, temperature_gradient  # noqa: E402
+from aajet.gas.gradients import cell_gradients  # noqa: E402
 from aajet.gas.initial import nozzle_initial_guess  # noqa: E402
-from aajet.gas.limiters import limiter_venkatakrishnan  # noqa: E402
 from aajet.gas.reductions import column_ranges  # noqa: E402
 from aajet.gas.turbulence import k_epsilon  # noqa: E402
 from aajet.gas.turbulence.wall_functions import wall_function_update  # noqa: E402
@@ -58,18 +59,14 @@ def kernel_calls(m: GasModel) -> dict[str, object]:
         "boundary_states": lambda: apply_boundary_conditions(
             w, m.bc_id, m.bc_data, st.bface_cell, st.normal, st.n_internal, p.gamma,
             p.gas_constant, m._ghost, m._w_face),
-        "lsq_gradients": lambda: lsq_gradients(
-            w, m._w_face, st.cf_offsets, st.cf_other, st.lsq_weights, m._grad, m._w_min,
-            m._w_max),
-        "limiter": lambda: (
+        "cell_gradients": lambda: (
             column_ranges(w, m._range2),
-            limiter_venkatakrishnan(
-                w, m._grad, m._w_min, m._w_max, st.cf_offsets, st.r_cf, m._eps2_scale,
-                m._range2, m._psi,
+            cell_gradients(
+                w, m._w_face, st.cf_offsets, st.cf_other, st.lsq_weights, st.r_cf,
+                m._eps2_scale, m._range2, True, True, p.realisability, True, p.gas_constant,
+                m._grad, m._w_min, m._w_max, m._psi, m._mu_t, m._grad_t,
             ),
         ),
-        "eddy_viscosity": lambda: k_epsilon.eddy_viscosity(w, m._grad, p.realisability, m._mu_t),
-        "temperature_gradient": lambda: temperature_gradient(w, m._grad, p.gas_constant, m._grad_t),
         "wall_functions": lambda: wall_function_update(
             w, m._mu, m._wall_cells, m._wall_offsets, m._wall_bfaces, m._wall_y, st.normal,
             st.n_internal, m._mu_t_wall, m._y_plus_wall, m._production_wall),
@@ -90,24 +87,23 @@ def kernel_calls(m: GasModel) -> dict[str, object]:
 
 
 def time_kernels(m: GasModel, repeat: int) -> dict[str, float]:
-    """Best time of ``repeat`` calls of every kernel [s] (the best is the least disturbed by
-    other processes on a shared machine)."""
+    """Median time of ``repeat`` calls of every kernel [s]."""
     calls = kernel_calls(m)
     m._dt.fill(0.0)
     out = {}
     for name, fn in calls.items():
         fn()
-        best = float("inf")
+        times = []
         for _ in range(repeat):
             t0 = time.perf_counter()
             fn()
-            best = min(best, time.perf_counter() - t0)
-        out[name] = best
+            times.append(time.perf_counter() - t0)
+        out[name] = statistics.median(times)
     return out
 
 
-def cell_steps_per_second(m: GasModel, steps: int, repeats: int = 3) -> tuple[float, float]:
-    """(best, mean) cell-steps per second over ``repeats`` runs of ``steps`` steps."""
+def cell_steps_per_second(m: GasModel, steps: int, repeats: int = 5) -> tuple[float, float]:
+    """(median, best) cell-steps per second over ``repeats`` runs of ``steps`` steps."""
     m.step()  # compile / warm up
     rates = []
     for _ in range(repeats):
@@ -115,7 +111,7 @@ def cell_steps_per_second(m: GasModel, steps: int, repeats: int = 3) -> tuple[fl
         for _ in range(steps):
             m.step()
         rates.append(m.stencil.n_cells * steps / (time.perf_counter() - t0))
-    return max(rates), sum(rates) / len(rates)
+    return statistics.median(rates), max(rates)
 
 
 def main() -> None:
@@ -137,15 +133,15 @@ def main() -> None:
           f"{model.params.time_integration}")  # fmt: skip
     for threads in (1, 2):
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-        rate, mean = cell_steps_per_second(model, args.steps)
+        rate, best = cell_steps_per_second(model, args.steps)
         kernels = time_kernels(model, max(5, args.steps // 3))
         total = sum(kernels.values())
         key = f"cell_steps_per_second_{threads}_thread{'s' if threads > 1 else ''}"
         result[key] = rate
-        result[key + "_mean"] = mean
+        result[key + "_best"] = best
         result[f"kernel_share_{threads}"] = {k: v / total for k, v in kernels.items()}
-        print(f"{threads} thread(s): {rate:,.0f} cell-steps/s best of 3 runs of {args.steps} "
-              f"steps (mean {mean:,.0f}); kernel times, best of repeats:")  # fmt: skip
+        print(f"{threads} thread(s): {rate:,.0f} cell-steps/s, median of 5 runs of {args.steps} "
+              f"steps (best {best:,.0f}); kernel times, medians:")  # fmt: skip
         for k, v in sorted(kernels.items(), key=lambda kv: -kv[1]):
             print(f"   {k:16s} {v * 1e3:8.3f} ms/call  {100 * v / total:5.1f} %")
     result["numba_threading_layer"] = numba.threading_layer()

@@ -39,6 +39,32 @@ def venkatakrishnan(delta_minus: float, delta_plus: float, eps2: float) -> float
     return num / den
 
 
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def cell_limiter(
+    gx: float, gy: float, gz: float, up: float, down: float, eps2: float, r_cf: np.ndarray,
+    j0: int, j1: int,
+) -> float:  # fmt: skip
+    """ψ of one variable of one cell: min over its faces j0..j1 of φ(Δ₋, Δ₊), with
+    Δ₋ = ∇φ·r_cf[j], Δ₊ = ``up`` (= φ_max − φ_c) or ``down`` (= φ_min − φ_c), ε² = ``eps2``.
+
+    min(1, φ(Δ₋)) does not increase with |Δ₋| at fixed Δ₊ (φ ≥ 1 iff |Δ₊| ≥ 2|Δ₋|), so the
+    minimum over the faces is reached at the largest positive and the most negative Δ₋: two
+    evaluations per variable instead of one per face.
+    """
+    dm_pos = 0.0
+    dm_neg = 0.0
+    for j in range(j0, j1):
+        dm = gx * r_cf[j, 0] + gy * r_cf[j, 1] + gz * r_cf[j, 2]
+        dm_pos = max(dm_pos, dm)
+        dm_neg = min(dm_neg, dm)
+    phi = 1.0
+    if dm_pos > 0.0:
+        phi = min(phi, venkatakrishnan(dm_pos, up, eps2))
+    if dm_neg < 0.0:
+        phi = min(phi, venkatakrishnan(dm_neg, down, eps2))
+    return phi
+
+
 @nb.njit(cache=True, parallel=True, error_model="numpy")
 def limiter_venkatakrishnan(
     w: np.ndarray,
@@ -62,25 +88,7 @@ def limiter_venkatakrishnan(
         j0 = cf_offsets[c]
         j1 = cf_offsets[c + 1]
         for v in range(nv):
-            # per variable in registers (see lsq_gradients)
-            gx = grad[c, v, 0]
-            gy = grad[c, v, 1]
-            gz = grad[c, v, 2]
-            up = w_max[c, v] - w[c, v]
-            down = w_min[c, v] - w[c, v]
-            eps2 = eps2_scale[c] * w_range2[v]
-            # min(1, φ(Δ₋)) does not increase with |Δ₋| at fixed Δ₊ (φ ≥ 1 iff |Δ₊| ≥ 2|Δ₋|),
-            # so the minimum over the faces is reached at the largest positive and the most
-            # negative Δ₋: two evaluations per variable instead of one per face
-            dm_pos = 0.0
-            dm_neg = 0.0
-            for j in range(j0, j1):
-                dm = gx * r_cf[j, 0] + gy * r_cf[j, 1] + gz * r_cf[j, 2]
-                dm_pos = max(dm_pos, dm)
-                dm_neg = min(dm_neg, dm)
-            phi = 1.0
-            if dm_pos > 0.0:
-                phi = min(phi, venkatakrishnan(dm_pos, up, eps2))
-            if dm_neg < 0.0:
-                phi = min(phi, venkatakrishnan(dm_neg, down, eps2))
-            psi[c, v] = phi
+            psi[c, v] = cell_limiter(
+                grad[c, v, 0], grad[c, v, 1], grad[c, v, 2], w_max[c, v] - w[c, v],
+                w_min[c, v] - w[c, v], eps2_scale[c] * w_range2[v], r_cf, j0, j1,
+            )  # fmt: skip

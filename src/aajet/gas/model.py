@@ -20,8 +20,8 @@ from aajet.gas.boundary import WALL_ID, apply_boundary_conditions
 from aajet.gas.boundary.tables import boundary_tables
 from aajet.gas.face_fluxes import face_fluxes
 from aajet.gas.fluxes import flux_id
-from aajet.gas.gradients import lsq_gradients, temperature_gradient
-from aajet.gas.limiters import limiter_id, limiter_venkatakrishnan
+from aajet.gas.gradients import cell_gradients, lsq_gradients
+from aajet.gas.limiters import limiter_id
 from aajet.gas.params import GasParams
 from aajet.gas.reductions import column_ranges, patch_sums
 from aajet.gas.state import N_FLOW, conserved_to_primitive, primitive_to_conserved
@@ -249,38 +249,39 @@ class GasModel:
     def _gradients(self) -> None:
         """Boundary states and least-squares gradients of the current primitive state."""
         st, p = self.stencil, self.params
+        apply_boundary_conditions(
+            self._w, self.bc_id, self.bc_data, st.bface_cell, st.normal, st.n_internal,
+            p.gamma, p.gas_constant, self._ghost, self._w_face,
+        )  # fmt: skip
+        lsq_gradients(
+            self._w, self._w_face, st.cf_offsets, st.cf_other, st.lsq_weights,
+            self._grad, self._w_min, self._w_max,
+        )  # fmt: skip
+
+    def _prepare_fluxes(self) -> None:
+        """Boundary states; gradients, limiter, μ_t and ∇T in one cell sweep; wall functions
+        and face fluxes of the current primitive state."""
+        st, p = self.stencil, self.params
         w = self._w
         apply_boundary_conditions(
             w, self.bc_id, self.bc_data, st.bface_cell, st.normal, st.n_internal,
             p.gamma, p.gas_constant, self._ghost, self._w_face,
         )  # fmt: skip
-        lsq_gradients(
-            w, self._w_face, st.cf_offsets, st.cf_other, st.lsq_weights,
-            self._grad, self._w_min, self._w_max,
-        )  # fmt: skip
-
-    def _prepare_fluxes(self) -> None:
-        """Boundary states, gradients, limiter, μ_t, wall functions and face fluxes of the
-        current primitive state."""
-        st, p = self.stencil, self.params
-        w = self._w
-        self._gradients()
-        if self._second_order and self._limiter == 1 and not self.freeze_limiter:
+        limit = self._second_order and self._limiter == 1 and not self.freeze_limiter
+        if limit:
             column_ranges(w, self._range2)
-            limiter_venkatakrishnan(
-                w, self._grad, self._w_min, self._w_max, st.cf_offsets, st.r_cf,
-                self._eps2_scale, self._range2, self._psi,
+        cell_gradients(
+            w, self._w_face, st.cf_offsets, st.cf_other, st.lsq_weights, st.r_cf,
+            self._eps2_scale, self._range2, limit, self.turbulent, p.realisability,
+            p.viscous, p.gas_constant, self._grad, self._w_min, self._w_max, self._psi,
+            self._mu_t, self._grad_t,
+        )  # fmt: skip
+        if self.turbulent and self._wall_cells.size:
+            wall_function_update(
+                w, self._mu, self._wall_cells, self._wall_offsets, self._wall_bfaces,
+                self._wall_y, st.normal, st.n_internal, self._mu_t_wall,
+                self._y_plus_wall, self._production_wall,
             )  # fmt: skip
-        if self.turbulent:
-            k_epsilon.eddy_viscosity(w, self._grad, p.realisability, self._mu_t)
-            if self._wall_cells.size:
-                wall_function_update(
-                    w, self._mu, self._wall_cells, self._wall_offsets, self._wall_bfaces,
-                    self._wall_y, st.normal, st.n_internal, self._mu_t_wall,
-                    self._y_plus_wall, self._production_wall,
-                )  # fmt: skip
-        if p.viscous:
-            temperature_gradient(w, self._grad, p.gas_constant, self._grad_t)
         face_fluxes(
             w, self._grad, self._psi, self._mu, self._mu_t, self._ghost, self._w_face,
             self.bc_id, self._mu_t_wall, self._void, st.owner, st.neighbour,

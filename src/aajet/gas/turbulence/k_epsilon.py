@@ -82,20 +82,40 @@ def strain_invariants(g: np.ndarray) -> tuple[float, float, float]:
     return two_dd, div, 2.0 * p * math.cos(phi)
 
 
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def cell_eddy_viscosity(
+    rho: float, k: float, e: float, g: np.ndarray, realisability: bool
+) -> float:
+    """μ_t = ρ C_μ k²/ε [Pa s] of one cell, bounded by ρ k/(3 λ_max) when ``realisability``
+    (``g`` the cell's gradient array, see :func:`strain_invariants`)."""
+    mt = rho * C_MU * k * k / e
+    if realisability and mt > 0.0:
+        # λ_max ≤ √(2/3)|S_dev|, so ρk/(3√(2/3)|S_dev|) ≤ the bound: when μ_t is below
+        # it, i.e. 6 |S_dev|² μ_t² ≤ (ρk)² (0.999: margin for round-off), the bound
+        # cannot act and the eigenvalue (acos, cos) is not needed
+        s12 = 0.5 * (g[1, 1] + g[2, 0])
+        s13 = 0.5 * (g[1, 2] + g[3, 0])
+        s23 = 0.5 * (g[2, 2] + g[3, 1])
+        third = (g[1, 0] + g[2, 1] + g[3, 2]) / 3.0
+        d11 = g[1, 0] - third
+        d22 = g[2, 1] - third
+        d33 = g[3, 2] - third
+        sdev2 = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * (s12 * s12 + s13 * s13 + s23 * s23)
+        if 6.0 * sdev2 * mt * mt <= 0.999 * (rho * k) ** 2:
+            return mt
+        _, _, lam = strain_invariants(g)
+        if lam > 0.0:
+            bound = rho * k / (3.0 * lam)
+            if mt > bound:
+                mt = bound
+    return mt
+
+
 @nb.njit(cache=True, parallel=True, error_model="numpy")
 def eddy_viscosity(w: np.ndarray, grad: np.ndarray, realisability: bool, mu_t: np.ndarray) -> None:
-    """μ_t = ρ C_μ k²/ε [Pa s], bounded by ρ k/(3 λ_max) when ``realisability``."""
-    n = w.shape[0]
-    for c in nb.prange(n):
-        rho, k, e = w[c, 0], w[c, 5], w[c, 6]
-        mt = rho * C_MU * k * k / e
-        if realisability:
-            _, _, lam = strain_invariants(grad[c])
-            if lam > 0.0:
-                bound = rho * k / (3.0 * lam)
-                if mt > bound:
-                    mt = bound
-        mu_t[c] = mt
+    """μ_t [Pa s] of every cell (:func:`cell_eddy_viscosity`)."""
+    for c in nb.prange(w.shape[0]):
+        mu_t[c] = cell_eddy_viscosity(w[c, 0], w[c, 5], w[c, 6], grad[c], realisability)
 
 
 @nb.njit(cache=True, error_model="numpy", inline="always")
