@@ -27,7 +27,7 @@ from aajet.gas.boundary import SLIP_ID, WALL_ID
 from aajet.gas.fluxes import ausm_plus_up, hllc, rusanov
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _convective(
     fid: int, rl: float, ul: float, vl: float, wl: float, pl: float,
     rr: float, ur: float, vr: float, wr: float, pr: float,

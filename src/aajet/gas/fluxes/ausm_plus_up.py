@@ -29,7 +29,7 @@ SIGMA = 1.0
 BETA = 0.125
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def flux(
     rl: float, ul: float, vl: float, wl: float, pl: float,
     rr: float, ur: float, vr: float, wr: float, pr: float,

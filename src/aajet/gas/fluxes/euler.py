@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba as nb
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def euler_flux(
     rho: float, ux: float, uy: float, uz: float, p: float,
     nx: float, ny: float, nz: float, gamma: float,

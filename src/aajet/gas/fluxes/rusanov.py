@@ -16,7 +16,7 @@ NAME = "rusanov"
 ID = 2
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def flux(
     rl: float, ul: float, vl: float, wl: float, pl: float,
     rr: float, ur: float, vr: float, wr: float, pr: float,
