@@ -28,30 +28,13 @@ from aajet.post import (
     write_report,
     write_summary_json,
 )
-from aajet.theory.particle_velocity import centreline_velocity
+from aajet.theory.from_case import centreline_from_case
 
 logger = logging.getLogger(__name__)
 
 #: "Centreline" particle velocity: the mean over crossings with r′ < this fraction of the nozzle
 #: radius (a quarter: 6 % of the section, so that short runs still have samples there).
 CENTERLINE_RADIUS = 0.25
-
-
-def theory_curve(case: Case) -> Any:
-    """The 1-D reference (Fanno gas + Li-type particle model, spec §4) for ``case``."""
-    return centreline_velocity(
-        total_pressure=float(case.gas.inlet_total_pressure_absolute),
-        total_temperature=float(case.gas.total_temperature),
-        ambient_pressure=float(case.gas.ambient_pressure),
-        nozzle_diameter=float(case.mesh.nozzle_diameter),
-        nozzle_length=float(case.mesh.nozzle_length),
-        particle_diameter=float(case.particles.diameter),
-        particle_density=float(case.particles.density),
-        injection_velocity=max(float(case.particles.injection_velocity), 1e-3),
-        free_jet_length=float(case.mesh.free_jet_length),
-        gamma=float(case.gas.gamma),
-        gas_constant=float(case.gas.gas_constant),
-    )
 
 
 def write_results(
@@ -137,7 +120,8 @@ def write_results(
     figure("Particle velocity and drag along the nozzle and free jet (paper Fig. 9)",
            "axial_velocity_drag.png", plot_axial_profile, axial)  # fmt: skip
     figure("Centreline particle velocity against the 1-D theory (paper Figs. 5-6)",
-           "theory_comparison.png", plot_theory_comparison, axial, theory_curve(case))  # fmt: skip
+           "theory_comparison.png", plot_theory_comparison, axial,
+           centreline_from_case(case))  # fmt: skip
     figure("Radial axial-velocity profiles at the exit and the free-jet plane (paper Fig. 10)",
            "radial_velocity.png", plot_radial_velocity, [exit_stats, jet_stats])  # fmt: skip
     figure("Particle number concentration across the planes (paper Figs. 10, 13)",
