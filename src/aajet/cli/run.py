@@ -129,7 +129,9 @@ def run_gas_only(
 
 
 def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
-    state = "converged" if s["converged"] else "NOT converged"
+    state = "NOT converged"
+    if s["converged"]:
+        state = f"converged ({s.get('convergence_criterion') or 'residual'} test)"
     print(
         f"gas steady state {state} after {s['iterations']} iterations "
         f"(residual {s['residual']:.2e}, imbalance {s['mass_flow_imbalance']:.2e}), "

@@ -77,6 +77,9 @@ class GasParams:
         Converged when the RMS density residual has dropped below this fraction of its maximum.
     steady_mass_flow_tolerance : float
         ... and |ṁ_in − ṁ_out| / ṁ_in is below this value (when there is inflow).
+    steady_mass_flow_window, steady_mass_flow_change : int, float
+        ... or the inflow ṁ_in has varied by less than ``steady_mass_flow_change`` × ṁ_in
+        over the last ``steady_mass_flow_window`` iterations (0 disables this test).
     steady_limiter_freeze : float
         Relative residual below which the steady solver freezes the limiter (0: never).
     gamma, gas_constant : float
@@ -121,6 +124,8 @@ class GasParams:
     steady_max_iterations: int = 20000
     steady_tolerance: float = 1e-6
     steady_mass_flow_tolerance: float = 1e-3
+    steady_mass_flow_window: int = 1000
+    steady_mass_flow_change: float = 1e-4
     steady_limiter_freeze: float = 1e-2
     gamma: float = 1.4
     gas_constant: float = 287.05
@@ -234,6 +239,8 @@ class GasParams:
             "steady_cfl": float(gas.steady_cfl),
             "steady_max_iterations": int(gas.steady_max_iterations),
             "steady_tolerance": float(gas.steady_tolerance),
+            "steady_mass_flow_window": int(gas.steady_mass_flow_window),
+            "steady_mass_flow_change": float(gas.steady_mass_flow_change),
             "gamma": float(gas.gamma),
             "gas_constant": float(gas.gas_constant),
             "prandtl": float(gas.prandtl),

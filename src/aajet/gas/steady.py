@@ -2,12 +2,19 @@
 
 Every iteration is one step of the configured SSP-RK scheme with each cell's own stable time
 step Δt_c (CFL = ``steady_cfl``), which leaves the steady solution unchanged and removes the
-smallest cells' stiffness (e.g. Blazek 2015, §9.2). Convergence:
+smallest cells' stiffness (e.g. Blazek 2015, §9.2). Convergence needs
 
-* the RMS density residual r = ‖R_ρ‖₂/√n of the current iterate has dropped below
-  ``tolerance`` × its maximum over the run, and
 * with inflow, the mass imbalance |ṁ_in − ṁ_out| / ṁ_in < ``mass_flow_tolerance``
-  (ṁ_in through the patches with net inflow, ṁ_out the others).
+  (ṁ_in through the patches with net inflow, ṁ_out the others), and one of
+* ``residual``: the RMS density residual r = ‖R_ρ‖₂/√n of the current iterate has dropped
+  below ``tolerance`` × its maximum over the run, or
+* ``mass_flow``: the inflow ṁ_in has varied by less than ``mass_flow_change`` × ṁ_in over the
+  last ``mass_flow_window`` iterations, (max − min)/ṁ_in < ``mass_flow_change``.
+
+The second is the engineering test for the quantities the study uses (the mass flow and the
+fields that set it): on the paper's nozzle the density residual levels off near 10⁻⁴ of its
+maximum (limiter and wall-function switching in a few cells of the shear layer) while ṁ is
+steady to 10⁻⁵.
 """
 
 from __future__ import annotations
@@ -62,6 +69,10 @@ class SteadyResult:
         Final relative density residual and mass imbalance [-].
     wall_time_s : float
     history : (iterations, 4) array of (iteration, relative residual, imbalance, ṁ_in [kg/s])
+    criterion : str
+        The test that declared convergence: ``"residual"``, ``"mass_flow"``, or ``""``.
+    mass_flow_change : float
+        (max − min)/ṁ_in of ṁ_in over the last window [-] (NaN before a full window).
     """
 
     converged: bool
@@ -70,6 +81,8 @@ class SteadyResult:
     imbalance: float
     wall_time_s: float
     history: np.ndarray = field(repr=False)
+    criterion: str = ""
+    mass_flow_change: float = float("nan")
 
 
 def solve_steady(
@@ -82,6 +95,8 @@ def solve_steady(
     callback_every: int = 50,
     min_iterations: int = 10,
     freeze_limiter_below: float | None = None,
+    mass_flow_window: int | None = None,
+    mass_flow_change: float | None = None,
 ) -> SteadyResult:
     """Iterate ``model`` (a :class:`~aajet.gas.model.GasModel`) to a steady state.
 
@@ -98,6 +113,9 @@ def solve_steady(
         Freeze the limiter values ψ once the relative residual is below this value (limiter
         "chatter" at shocks otherwise stalls convergence; Venkatakrishnan 1995, §4). Default
         ``params.steady_limiter_freeze``; 0 never freezes. Unfrozen on return.
+    mass_flow_window, mass_flow_change : optional
+        The ``mass_flow`` test (module docstring); defaults ``params.steady_mass_flow_window``
+        [iterations] and ``params.steady_mass_flow_change`` [-]; a change of 0 disables it.
 
     Returns
     -------
@@ -109,6 +127,10 @@ def solve_steady(
     cfl = p.steady_cfl if cfl is None else float(cfl)
     mtol = p.steady_mass_flow_tolerance if mass_flow_tolerance is None else mass_flow_tolerance
     freeze = p.steady_limiter_freeze if freeze_limiter_below is None else freeze_limiter_below
+    window = p.steady_mass_flow_window if mass_flow_window is None else int(mass_flow_window)
+    mchange = p.steady_mass_flow_change if mass_flow_change is None else float(mass_flow_change)
+    if window < 2:
+        raise ValueError(f"mass_flow_window = {window}; allowed: at least 2 iterations")
     st = model.stencil
     norms = np.zeros(model.n_var)
     sums = np.zeros((len(model.mesh.patches), model.n_var))
@@ -117,6 +139,8 @@ def solve_steady(
     rel = 1.0
     imbalance = 0.0
     converged = False
+    criterion = ""
+    change = float("nan")
     t0 = time.perf_counter()
     it = 0
     progress = None
@@ -143,7 +167,16 @@ def solve_steady(
         if not np.isfinite(norms[0]):
             logger.error("steady solve diverged at iteration %d", it)
             break
-        converged = it >= min_iterations and rel < tolerance and imbalance < mtol
+        if it >= window and inflow > 0.0:
+            # (max − min) of ṁ_in over the last ``window`` iterations, relative
+            recent = history[it - window : it, 3]
+            change = float(recent.max() - recent.min()) / inflow
+        if it >= min_iterations and imbalance < mtol:
+            if rel < tolerance:
+                criterion = "residual"
+            elif mchange > 0.0 and change < mchange:
+                criterion = "mass_flow"
+        converged = bool(criterion)
         if callback is not None and (it % callback_every == 0 or converged):
             progress = SteadyProgress(
                 model.iteration, rel, tuple(float(x) for x in norms), inflow, outflow, imbalance
@@ -154,8 +187,10 @@ def solve_steady(
     wall = time.perf_counter() - t0
     model.freeze_limiter = False
     logger.info(
-        "steady solve: %s after %d iterations (residual %.3g, imbalance %.3g) in %.1f s",
-        "converged" if converged else "not converged", it, rel, imbalance, wall,
+        "steady solve: %s after %d iterations (residual %.3g, imbalance %.3g, mass-flow "
+        "change %.3g over %d iterations) in %.1f s",
+        f"converged ({criterion})" if converged else "not converged", it, rel, imbalance,
+        change, window, wall,
     )  # fmt: skip
     model.evaluate_residual()
-    return SteadyResult(converged, it, rel, imbalance, wall, history[:it].copy())
+    return SteadyResult(converged, it, rel, imbalance, wall, history[:it].copy(), criterion, change)

@@ -93,8 +93,12 @@ def gas_summary(
         "inlet_total_pressure": p.inlet_total_pressure,
         "ambient_pressure": p.ambient_pressure,
         "converged": bool(result.converged),
+        "convergence_criterion": result.criterion,
         "iterations": int(result.iterations),
         "residual": float(result.residual),
+        "mass_flow_change": (
+            float(result.mass_flow_change) if np.isfinite(result.mass_flow_change) else None
+        ),
         "cells": int(model.stencil.n_cells),
     }
 

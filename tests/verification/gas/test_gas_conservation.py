@@ -58,9 +58,8 @@ def test_closed_box_conserves_mass_and_energy(case, record_property):
     assert np.abs(model.velocity - u_initial).max() > 0.1 * np.abs(u_initial).max()
 
 
-def test_steady_through_flow_mass_balance(nozzle_only, record_property):
-    # inviscid converging–diverging nozzle with a supersonic exit; measured imbalance < 1e-5
-    # after ~900 local-time-stepping iterations
+def _cd_nozzle_model(nozzle_only) -> GasModel:
+    """Inviscid converging–diverging nozzle (supersonic exit) at its quasi-1-D solution."""
     rt = 1e-3
     profile = RadiusProfile.converging_diverging(
         3 * rt, 2 * rt, 2 * np.sqrt(1.5) * rt, 14 * rt, 4 / 14
@@ -80,8 +79,16 @@ def test_steady_through_flow_mass_balance(nozzle_only, record_property):
     u = np.zeros((mesh.n_cells, 3))
     u[:, 2] = mach * np.sqrt(1.4 * 287.05 * t)
     model.set_primitive(p / (287.05 * t), u, p)
-    result = model.solve_steady(max_iterations=3000, tolerance=1e-5, mass_flow_tolerance=1e-5)
-    assert result.converged
+    return model
+
+
+def test_steady_through_flow_mass_balance(nozzle_only, record_property):
+    # measured imbalance < 1e-5 after ~900 local-time-stepping iterations
+    model = _cd_nozzle_model(nozzle_only)
+    result = model.solve_steady(
+        max_iterations=3000, tolerance=1e-5, mass_flow_tolerance=1e-5, mass_flow_change=0.0
+    )
+    assert result.converged and result.criterion == "residual"
     flows = model.mass_flow_rates()
     inflow = -flows["inlet"]
     outflow = flows["outlet"] + flows["wall"]
@@ -89,3 +96,37 @@ def test_steady_through_flow_mass_balance(nozzle_only, record_property):
     record_property("imbalance", abs(outflow - inflow) / inflow)
     record_property("iterations", result.iterations)
     assert abs(outflow - inflow) / inflow < FLOW_TOLERANCE
+
+
+def test_mass_flow_plateau_criterion(nozzle_only, record_property):
+    # an unreachable residual tolerance: the solve stops on the mass-flow test (measured: at
+    # iteration 647), and the mass flow it stops at is that of a run 1,500 iterations longer
+    # to 1.6e-6 (asserted: 1e-4, ten times the window's allowed change)
+    window, change = 200, 1e-5
+    model = _cd_nozzle_model(nozzle_only)
+    result = model.solve_steady(
+        max_iterations=3000, tolerance=1e-14, mass_flow_tolerance=1e-4,
+        mass_flow_window=window, mass_flow_change=change,
+    )  # fmt: skip
+    assert result.converged and result.criterion == "mass_flow"
+    assert result.mass_flow_change < change
+    assert result.iterations >= window
+    recent = result.history[-window:, 3]
+    assert (recent.max() - recent.min()) / recent[-1] == pytest.approx(
+        result.mass_flow_change, rel=1e-12
+    )
+    stopped = -model.mass_flow_rates()["inlet"]
+    longer = model.solve_steady(
+        max_iterations=1500, tolerance=1e-14, mass_flow_change=0.0
+    )  # fmt: skip
+    assert not longer.converged
+    final = -model.mass_flow_rates()["inlet"]
+    record_property("iterations", result.iterations)
+    record_property("drift_after_stop", abs(final - stopped) / final)
+    assert abs(final - stopped) / final < 10 * change
+
+
+def test_mass_flow_window_rejects_too_short(nozzle_only):
+    model = _cd_nozzle_model(nozzle_only)
+    with pytest.raises(ValueError, match="mass_flow_window"):
+        model.solve_steady(max_iterations=5, mass_flow_window=1)

@@ -106,8 +106,23 @@ class GasSection(Section):
         1e-6,
         DIMENSIONLESS,
         "",
-        "convergence threshold of the steady phase (normalised density residual)",
+        "convergence threshold of the steady phase (density residual relative to its maximum)",
         gt=0.0,
+        lt=1.0,
+    )
+    steady_mass_flow_window: int = integer(
+        1000,
+        "iterations over which the steady phase watches the inlet mass flow",
+        ge=2,
+        le=1_000_000,
+    )
+    steady_mass_flow_change: float = quantity(
+        1e-4,
+        DIMENSIONLESS,
+        "",
+        "the steady phase has also converged when the inlet mass flow varies by less than "
+        "this fraction over the window (0 disables this test)",
+        ge=0.0,
         lt=1.0,
     )
     gamma: float = quantity(

@@ -131,9 +131,7 @@ def write_vtu(
     """
     check_encoding(encoding)
     cd = {k: as_vtk_array(k, v, mesh.n_cells, "cell_data") for k, v in (cell_data or {}).items()}
-    pd = {
-        k: as_vtk_array(k, v, mesh.n_points, "point_data") for k, v in (point_data or {}).items()
-    }
+    pd = {k: as_vtk_array(k, v, mesh.n_points, "point_data") for k, v in (point_data or {}).items()}
     cells = vtk_cells(mesh)
     path = Path(path)
     with atomic_open(path) as fh:
