@@ -132,8 +132,9 @@ def resolve_base(base: str, base_dir: Path, errors: list[ConfigError]) -> str | 
 def check_values(
     parameters: Mapping[str, Any], mode: str, errors: list[ConfigError]
 ) -> dict[str, tuple[Any, ...]]:
-    """Check that each parameter is a non-empty list of distinct values (equal lengths in
-    ``list`` mode); return the valid ones as tuples."""
+    """Check that each parameter is a non-empty list of values, distinct in ``grid`` mode; in
+    ``list`` mode the lists have one length and no two cases (rows) are the same. Return the
+    valid ones as tuples."""
     checked: dict[str, tuple[Any, ...]] = {}
     for key, values in parameters.items():
         where = f"parameters.{key}"
@@ -158,7 +159,7 @@ def check_values(
                 )
             )
             continue
-        if len(set(texts)) != len(texts):
+        if mode == "grid" and len(set(texts)) != len(texts):
             errors.append(ConfigError("a value appears twice", key=where, value=values))
             continue
         checked[key] = tuple(values)
@@ -172,6 +173,23 @@ def check_values(
                 allowed="lists of one length, or mode = 'grid'",
             )
         )
+    elif mode == "list" and checked:
+        # zipped lists may repeat a value in one column; the cases (rows) must differ
+        rows = [
+            tuple(toml_value(v[i]) for v in checked.values())
+            for i in range(len(next(iter(checked.values()))))
+        ]
+        for i, row in enumerate(rows):
+            if row in rows[:i]:
+                errors.append(
+                    ConfigError(
+                        f"case {i} repeats case {rows.index(row)} (the same value of every "
+                        "parameter)",
+                        key="parameters",
+                        value=dict(zip(checked, row, strict=True)),
+                        allowed="distinct cases",
+                    )
+                )
     return checked
 
 

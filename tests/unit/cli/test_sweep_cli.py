@@ -54,8 +54,8 @@ def test_invalid_sweep_lists_every_problem(tmp_path, capsys):
     path = tmp_path / "bad.toml"
     path.write_text(
         '[sweep]\nbase = "quickstart"\nmode = "list"\n[parameters]\n'
-        '"gas.inlet_total_pressure" = ["0.3 MPa", "-1 MPa"]\n'
-        '"particles.mass_flow_rate" = ["0.02 g/s", "0.04 g/s"]\n'
+        '"gas.inlet_total_pressure" = ["0.3 MPa", "0.3 MPa"]\n'
+        '"particles.mass_flow_rate" = ["0.02 g/s", "0.02 g/s"]\n'
         '"gas.fluxx" = ["hllc", "hllc"]\n',
         encoding="utf-8",
     )
@@ -64,7 +64,7 @@ def test_invalid_sweep_lists_every_problem(tmp_path, capsys):
     assert captured.out == ""
     assert f"{path}: invalid (2 problems)" in captured.err
     assert "parameters.gas.fluxx: unknown key of [gas] (did you mean 'gas.flux'?)" in captured.err
-    assert "appears twice" in captured.err
+    assert "case 1 repeats case 0" in captured.err
 
 
 def test_unimportable_runner_is_invalid_input(tmp_path, capsys):

@@ -143,6 +143,24 @@ def test_duplicate_and_non_list_values(tmp_path):
     assert "parameters.gas.flux = 'hllc': expected a non-empty list" in text
 
 
+def test_list_mode_allows_a_repeated_value_but_not_a_repeated_case(tmp_path):
+    data = _data(
+        {
+            "coupling.method": ["semi_resolved", "semi_resolved", "unresolved"],
+            "coupling.kernel": ["double_cosine", "gaussian", "host_cell"],
+        },
+        mode="list",
+    )
+    sweep = sweep_from_dict(data, tmp_path)
+    assert [c.case.coupling.kernel for c in sweep.cases] == [
+        "double_cosine", "gaussian", "host_cell"
+    ]  # fmt: skip
+    data["parameters"]["coupling.kernel"] = ["gaussian", "gaussian", "host_cell"]
+    with pytest.raises(ConfigError) as exc_info:
+        sweep_from_dict(data, tmp_path)
+    assert "case 1 repeats case 0" in "\n".join(_lines(exc_info))
+
+
 def test_base_relative_to_the_sweep_file(tmp_path):
     (tmp_path / "cases").mkdir()
     (tmp_path / "cases" / "mine.toml").write_text('[gas]\nflux = "hllc"\n', encoding="utf-8")
