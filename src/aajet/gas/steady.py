@@ -11,10 +11,10 @@ smallest cells' stiffness (e.g. Blazek 2015, §9.2). Convergence needs
 * ``mass_flow``: the inflow ṁ_in has varied by less than ``mass_flow_change`` × ṁ_in over the
   last ``mass_flow_window`` iterations, (max − min)/ṁ_in < ``mass_flow_change``.
 
-The second is the engineering test for the quantities the study uses (the mass flow and the
-fields that set it): on the paper's nozzle the density residual levels off near 10⁻⁴ of its
-maximum (limiter and wall-function switching in a few cells of the shear layer) while ṁ is
-steady to 10⁻⁵.
+The second is the engineering test for the quantity the study is driven by: on the paper's
+nozzle (default mesh, 0.60 MPa) the density residual levels off between 6·10⁻⁵ and 3·10⁻⁴ of its
+maximum, never reaching 10⁻⁶, while ṁ_in settles to within ±1.5·10⁻⁴ of its final value after
+about 7,000 iterations, where the default test (10⁻⁴ over 1,000 iterations) stops the solve.
 """
 
 from __future__ import annotations
