@@ -145,3 +145,32 @@ def temperature_gradient(
     """∇T = (∇p − R T ∇ρ)/(ρ R) per cell (n, 3) [K/m] from the primitive gradients."""
     for c in nb.prange(w.shape[0]):
         _cell_temperature_gradient(w, grad, c, gas_constant, out)
+
+
+@nb.njit(cache=True, parallel=True, error_model="numpy")
+def gauss_gradient(
+    face_values: np.ndarray,
+    area: np.ndarray,
+    normal: np.ndarray,
+    cf_offsets: np.ndarray,
+    cf_faces: np.ndarray,
+    cf_sign: np.ndarray,
+    volume: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """Green–Gauss gradient ∇φ_c = (1/V_c) Σ_f s_cf φ_f A_f n_f (n_cells, 3) from one value
+    per face, gathered per cell over the cell → faces CSR (s_cf = +1 when c owns f)."""
+    for c in nb.prange(volume.shape[0]):
+        gx = 0.0
+        gy = 0.0
+        gz = 0.0
+        for j in range(cf_offsets[c], cf_offsets[c + 1]):
+            f = cf_faces[j]
+            sa = cf_sign[j] * face_values[f] * area[f]
+            gx += sa * normal[f, 0]
+            gy += sa * normal[f, 1]
+            gz += sa * normal[f, 2]
+        inv = 1.0 / volume[c]
+        out[c, 0] = gx * inv
+        out[c, 1] = gy * inv
+        out[c, 2] = gz * inv

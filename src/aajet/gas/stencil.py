@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aajet.gas.gradients import gauss_gradient
 from aajet.mesh.core import Mesh
 
 logger = logging.getLogger(__name__)
@@ -162,8 +163,9 @@ class Stencil:
 
     def gauss_gradient(self, face_values: np.ndarray) -> np.ndarray:
         """(1/V_c) Σ_f s_cf φ_f S_f per cell (n_cells, 3) from one value per face."""
-        sf = (np.asarray(face_values) * self.area)[:, None] * self.normal
-        g = np.zeros((self.n_cells, 3))
-        np.add.at(g, self.owner, sf)
-        np.add.at(g, self.neighbour, -sf[: self.n_internal])
-        return g / self.volume[:, None]
+        g = np.empty((self.n_cells, 3))
+        gauss_gradient(
+            np.ascontiguousarray(face_values, dtype=np.float64), self.area, self.normal,
+            self.cf_offsets, self.cf_faces, self.cf_sign, self.volume, g,
+        )  # fmt: skip
+        return g
