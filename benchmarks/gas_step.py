@@ -151,7 +151,8 @@ def main() -> None:
         res = model.solve_steady(max_iterations=args.steady_iterations)
         result.update(
             steady_wall_time_s=res.wall_time_s, steady_iterations=res.iterations,
-            steady_converged=res.converged, air_mass_flow_rate=-model.mass_flow_rates()["inlet"],
+            steady_converged=res.converged, steady_criterion=res.criterion,
+            air_mass_flow_rate=-model.mass_flow_rates()["inlet"],
         )  # fmt: skip
         print(f"steady: converged={res.converged} after {res.iterations} iterations in "
               f"{res.wall_time_s:.1f} s")  # fmt: skip
