@@ -42,6 +42,18 @@ one step, (ε(x_n) − ε(x_{n−1}))/Δt.
 Time step: Δt = n_sub Δt_DEM with n_sub = min(coupling_interval, ⌊Δt_CFL/Δt_DEM⌋), re-chosen
 every step; if Δt_CFL < Δt_DEM the gas takes n_gas = ⌈Δt_DEM/Δt_CFL⌉ steps per coupled step.
 A fixed ``gas_time_step`` sets n_sub = gas_time_step/Δt_DEM (an integer) instead.
+
+Pseudo-steady gas (``gas_stepping = "pseudo_steady"``): the k–ε gas is a mean (RANS) flow, and
+its response time (acoustic, L/c ≈ 20 µs over the 7 mm nozzle; the local steps of its cells)
+is short against the time over which the particle loading it responds to changes (the
+particle transit time, ≈ 135 µs). So instead of advancing the gas in time by Δt ≤ Δt_CFL,
+each coupled step of n_sub = ``coupling_interval`` DEM steps gives it
+``pseudo_steady_iterations`` local-time-stepping iterations with the current ε and sources:
+the gas follows the steady state of the momentary particle field, the particles move in time.
+The exchange stays exactly conservative per step (the same sources); what is lost is the
+gas's own transient (acoustic waves, the start-up of the jet), which the time-averaged
+statistics of a statistically steady run do not use. The gas work per simulated second
+drops by the factor n_sub·Δt_DEM/(pseudo_steady_iterations·Δt_CFL).
 """
 
 from __future__ import annotations
@@ -207,6 +219,9 @@ class CoupledModel:
                 logger.warning("fixed gas step %.3g s exceeds the gas CFL step", fixed)
                 self._warned_fixed = True
             n_gas = 1
+        elif self.params.pseudo_steady:
+            # the steady gas sets no time-step limit: coupling_interval DEM steps per step
+            n_sub, n_gas = self.params.coupling_interval, self.params.pseudo_steady_iterations
         else:
             dt_cfl = self.gas.stable_time_step()
             n_sub = min(self.params.coupling_interval, int(math.floor(dt_cfl / dt_dem * 1.0000001)))
@@ -393,8 +408,11 @@ class CoupledModel:
             rate = (eps_cell - prev) / max(self._dt_previous, dt)  # ∂ε/∂t, lagged one step
             gas.set_void_fraction(eps_cell, rate=rate, keep="conserved")  # gas mass kept
             self._void_previous = eps_cell
-        for _ in range(self.gas_substeps):
-            gas.step(dt / self.gas_substeps)
+        if p.pseudo_steady:
+            gas.pseudo_steady_step(dt, self.gas_substeps)
+        else:
+            for _ in range(self.gas_substeps):
+                gas.step(dt / self.gas_substeps)
 
         self._dt_previous = dt
         self.gas_time_step = dt

@@ -21,6 +21,8 @@ METHODS: tuple[str, ...] = ("semi_resolved", "unresolved")
 LIFT_LAWS: tuple[str, ...] = ("none", "saffman_mei")
 #: Solid volume per cell used in Eq. 17: kernel-spread, or particle-centre (host) assignment.
 PARTICLE_VOID_SOURCES: tuple[str, ...] = ("kernel", "host")
+#: How the gas advances during the coupled run.
+GAS_STEPPINGS: tuple[str, ...] = ("time_accurate", "pseudo_steady")
 
 
 @dataclass(frozen=True)
@@ -54,7 +56,15 @@ class CouplingParams:
         DEM steps per coupled step (the largest; fewer when the gas CFL step is shorter).
     gas_time_step : float or None
         Fixed coupled (gas) step [s], an integer multiple of the DEM step; None: from the gas
-        CFL limit and ``coupling_interval``.
+        CFL limit and ``coupling_interval`` (``pseudo_steady``: ``coupling_interval`` DEM steps).
+    gas_stepping : str
+        ``time_accurate``: the gas advances Δt in time with the explicit SSP-RK scheme (the
+        coupled step is bounded by the gas CFL step). ``pseudo_steady``: the gas is a
+        steady RANS flow that follows the particle sources: each coupled step of
+        ``coupling_interval`` DEM steps gives it ``pseudo_steady_iterations`` local-time-
+        stepping iterations (see :mod:`aajet.coupling.model`).
+    pseudo_steady_iterations : int
+        Gas iterations per coupled step with ``gas_stepping = "pseudo_steady"``.
     implicit_drag : bool
         Semi-implicit drag: the constant force over the coupled step is the one that gives
         the exact exponential relaxation of the particle velocity (see
@@ -90,6 +100,8 @@ class CouplingParams:
     min_void_fraction: float = 0.4
     coupling_interval: int = 1
     gas_time_step: float | None = None
+    gas_stepping: str = "time_accurate"
+    pseudo_steady_iterations: int = 1
     implicit_drag: bool = False
     lift: str = "none"
     magnus: bool = False
@@ -134,6 +146,18 @@ class CouplingParams:
                 f"coupling.coupling_interval must be an integer ≥ 1, got {self.coupling_interval}"
             )
         object.__setattr__(self, "coupling_interval", int(self.coupling_interval))
+        if self.gas_stepping not in GAS_STEPPINGS:
+            raise ValueError(
+                f"coupling.gas_stepping {self.gas_stepping!r} is unknown; known: {GAS_STEPPINGS}"
+            )
+        if int(self.pseudo_steady_iterations) != self.pseudo_steady_iterations or (
+            self.pseudo_steady_iterations < 1
+        ):
+            raise ValueError(
+                "coupling.pseudo_steady_iterations must be an integer ≥ 1, got "
+                f"{self.pseudo_steady_iterations}"
+            )
+        object.__setattr__(self, "pseudo_steady_iterations", int(self.pseudo_steady_iterations))
         if self.gas_time_step is not None and not self.gas_time_step > 0.0:
             raise ValueError(f"run.gas_time_step must be > 0 s, got {self.gas_time_step}")
 
@@ -147,6 +171,11 @@ class CouplingParams:
     def drag_id(self) -> int:
         """Dispatch id of the drag law (:func:`aajet.coupling.drag.drag_law_id`)."""
         return drag_law_id(self.drag)
+
+    @property
+    def pseudo_steady(self) -> bool:
+        """True when the gas follows the particles by steady iterations."""
+        return self.gas_stepping == "pseudo_steady"
 
     @property
     def semi_resolved(self) -> bool:
@@ -182,6 +211,8 @@ class CouplingParams:
             "min_void_fraction": float(c.min_void_fraction),
             "coupling_interval": int(c.coupling_interval),
             "gas_time_step": getattr(case.run, "gas_time_step", None),
+            "gas_stepping": c.gas_stepping,
+            "pseudo_steady_iterations": int(c.pseudo_steady_iterations),
             "implicit_drag": bool(c.implicit_drag),
             "lift": c.lift,
             "magnus": bool(c.magnus),

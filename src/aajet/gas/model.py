@@ -346,6 +346,21 @@ class GasModel:
         self.iteration += 1
         return float(dt)
 
+    def pseudo_steady_step(self, elapsed: float, iterations: int = 1) -> None:
+        """``iterations`` local-time-stepping iterations (CFL ``params.steady_cfl``) with the
+        current ε and sources, then the clock moved on by ``elapsed`` [s].
+
+        The gas of a coupled run that treats it as a steady (RANS) flow following slowly
+        varying particle sources: each iteration moves every cell by its own stable step
+        towards the steady state of the current sources, as :meth:`solve_steady` does.
+        """
+        cfl = self.params.steady_cfl
+        for _ in range(int(iterations)):
+            self._compute_local_dt(cfl)
+            self._advance()
+            self.iteration += 1
+        self.time += float(elapsed)
+
     def solve_steady(self, **kwargs: object):  # noqa: ANN201 - see aajet.gas.steady
         """Local time stepping to a steady state; see :func:`aajet.gas.steady.solve_steady`."""
         from aajet.gas.steady import solve_steady

@@ -169,6 +169,29 @@ def test_time_step_choice(mesh):
     assert fixed.step() == pytest.approx(6e-9) and fixed.n_sub == 3
 
 
+def test_pseudo_steady_gas_steps(mesh):
+    # the coupled step is coupling_interval DEM steps even where that exceeds the gas CFL
+    # step, and the gas gets pseudo_steady_iterations local-time-stepping iterations per step
+    with pytest.raises(ValueError, match="gas_stepping"):
+        CouplingParams(gas_stepping="implicit")
+    with pytest.raises(ValueError, match="pseudo_steady_iterations"):
+        CouplingParams(gas_stepping="pseudo_steady", pseudo_steady_iterations=0)
+    model = make(mesh, coupling_interval=50, gas_stepping="pseudo_steady",
+                 pseudo_steady_iterations=2)  # fmt: skip
+    cfl = model.gas.stable_time_step()
+    assert 50 * model.particles.dt > cfl
+    it0 = model.gas.iteration
+    dt = model.step()
+    assert dt == pytest.approx(50 * model.particles.dt)
+    assert model.gas.iteration == it0 + 2
+    assert model.gas.time == pytest.approx(model.time) and model.time == pytest.approx(dt)
+    # the exchange stays exact: Σ_j S_j ΔV_j = −Σ_i F_i of the step
+    force = model.particle_fluid_force
+    deposited = model.gas.momentum_source.T @ np.abs(mesh.cell_volumes)
+    np.testing.assert_allclose(deposited, -force.sum(axis=0), rtol=1e-12,
+                               atol=1e-12 * np.abs(force).sum())  # fmt: skip
+
+
 def test_advance_lands_on_the_requested_time(mesh):
     model = make(mesh, coupling_interval=4)
     steps = model.advance(26e-9)

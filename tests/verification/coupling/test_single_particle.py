@@ -50,7 +50,7 @@ def stream():
     return mesh, params, gas.get_state()
 
 
-def run(stream, duration, implicit, density=3950.0, added_mass=2.0, dt_dem=1e-7):
+def run(stream, duration, implicit, density=3950.0, added_mass=2.0, dt_dem=1e-7, **coupling):
     mesh, params, state = stream
     gas = GasModel(mesh, params)
     gas.set_state(state)
@@ -61,8 +61,9 @@ def run(stream, duration, implicit, density=3950.0, added_mass=2.0, dt_dem=1e-7)
     dem = ParticleModel(pp, walls=walls_from_mesh(mesh), check_time_step=False)
     dem.insert_particles(np.array([[2.5 * DX, DX, DX]]))
     model = CoupledModel(
-        mesh, gas, dem, CouplingParams(coupling_interval=100, implicit_drag=implicit)
-    )
+        mesh, gas, dem,
+        CouplingParams(**{"coupling_interval": 100, "implicit_drag": implicit, **coupling}),
+    )  # fmt: skip
     t, u, u_gas = [0.0], [0.0], []
     while model.time < duration * (1.0 - 1e-12):
         model.step()
@@ -96,6 +97,20 @@ def test_particle_follows_ode(stream, implicit):
     reference = ode(t, u_gas, model.void_fraction_at_particles[0], rho, mu, pp)
     error = np.abs(u[1:] - reference[1:]) / reference[1:]
     assert u[-1] > 0.3 * u_gas  # well into the acceleration (τ_p ≈ 2 ms)
+    assert error.max() < TOLERANCE, error.max()
+
+
+def test_particle_follows_ode_with_pseudo_steady_gas(stream):
+    # the steady stream under pseudo-steady gas stepping: 20 DEM steps (2 µs, 3× the gas CFL
+    # step) per coupled step, one gas iteration each; measured max relative error 8.9e-4
+    t, u, u_gas, model, rho, mu, pp = run(
+        stream, 1e-3, False, coupling_interval=20, gas_stepping="pseudo_steady"
+    )
+    assert model.n_sub == 20 and model.gas_substeps == 1
+    assert model.n_sub * model.particles.dt > model.gas.stable_time_step()
+    reference = ode(t, u_gas, model.void_fraction_at_particles[0], rho, mu, pp)
+    error = np.abs(u[1:] - reference[1:]) / reference[1:]
+    assert u[-1] > 0.3 * u_gas
     assert error.max() < TOLERANCE, error.max()
 
 

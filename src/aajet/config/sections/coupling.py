@@ -13,6 +13,7 @@ METHODS = ("semi_resolved", "unresolved")
 KERNELS = ("double_cosine", "gaussian", "host_cell")
 DRAG_LAWS = ("di_felice", "schiller_naumann", "gidaspow", "beetstra", "koch_hill")
 LIFT_LAWS = ("none", "saffman_mei")
+GAS_STEPPINGS = ("time_accurate", "pseudo_steady")
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,17 @@ class CouplingSection(Section):
         le=1.0,
     )
     coupling_interval: int = integer(1, "DEM steps per coupling step", ge=1, le=100000)
+    gas_stepping: str = choice(
+        "time_accurate",
+        GAS_STEPPINGS,
+        "gas during the coupled run: time_accurate (explicit SSP-RK, step bounded by the gas "
+        "CFL) or pseudo_steady (the steady RANS gas follows the particle sources by "
+        "pseudo_steady_iterations local-time-stepping iterations per coupling step of "
+        "coupling_interval DEM steps)",
+    )
+    pseudo_steady_iterations: int = integer(
+        1, "gas iterations per coupling step when gas_stepping = pseudo_steady", ge=1, le=100
+    )
     implicit_drag: bool = flag(False, "treat the drag source in the gas momentum implicitly")
     lift: str = choice("none", LIFT_LAWS, "shear lift force")
     magnus: bool = flag(False, "include the Magnus (rotation) lift force")
