@@ -31,6 +31,9 @@ OVERRIDES = [
     'output.fields_every="2 us"',
     'output.checkpoint_every="1 us"',
     'particles.mass_flow_rate="0.5 g/s"',
+    # the step numbers below are those of the time-accurate gas, CFL-bound to 2 DEM steps
+    'coupling.gas_stepping="time_accurate"',
+    "coupling.coupling_interval=4",
 ]
 CSVS = ("axial.csv", "exit_plane.csv", "free_jet_plane.csv", "regions.csv")
 
@@ -281,3 +284,32 @@ def test_sigkill_at_random_moments_always_resumes(reference):
         assert filecmp.cmp(reference["out"] / "statistics" / name, out / "statistics" / name,
                            shallow=False), name  # fmt: skip
     assert read_pvd(out / "particles.pvd") == read_pvd(reference["out"] / "particles.pvd")
+
+
+def test_pseudo_steady_resume_equals_uninterrupted_run(tmp_path, one_thread):
+    """The same with the pseudo-steady gas of the bundled cases (80 coupled steps of 50 ns):
+    interrupted at step 37 and resumed, the run equals the uninterrupted one bitwise."""
+    overrides = [o for o in OVERRIDES if not o.startswith("coupling.")]
+    overrides += ['coupling.gas_stepping="pseudo_steady"', "coupling.coupling_interval=5"]
+    case = load_case(None, overrides)
+    cache = tmp_path / "cache"
+    reference = FinalState()
+    run_case(case, tmp_path / "reference", cache, max_gas_iterations=60, checks=[reference])
+    assert reference.data["step"] == 80
+
+    def stop(sim):
+        if sim.step_count == 37:
+            raise KeyboardInterrupt
+
+    out = tmp_path / "interrupted"
+    with pytest.raises(KeyboardInterrupt):
+        run_case(case, out, cache, max_gas_iterations=60, checks=[stop])
+    final = FinalState()
+    run_case(case, out, cache, max_gas_iterations=60, resume=True, checks=[final])
+    assert final.data["step"] == 80
+    np.testing.assert_array_equal(final.data["ids"], reference.data["ids"])
+    for key in ("q", "position", "velocity"):
+        np.testing.assert_array_equal(final.data[key], reference.data[key], err_msg=key)
+    for name in CSVS:
+        assert filecmp.cmp(tmp_path / "reference" / "statistics" / name,
+                           out / "statistics" / name, shallow=False), name  # fmt: skip

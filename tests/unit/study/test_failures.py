@@ -25,6 +25,9 @@ OVERRIDES = [
     'output.fields_every="2 us"',
     "output.checkpoint_every=0",
     'particles.mass_flow_rate="0.5 g/s"',
+    # the step numbers below are those of the time-accurate gas, CFL-bound to 2 DEM steps
+    'coupling.gas_stepping="time_accurate"',
+    "coupling.coupling_interval=4",
 ]
 FAIL_STEP = 100
 GOOD_STEP = 50
