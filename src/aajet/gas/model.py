@@ -246,13 +246,18 @@ class GasModel:
         )  # fmt: skip
 
     # ------------------------------------------------------------ right-hand side
-    def _gradients(self) -> None:
-        """Boundary states and least-squares gradients of the current primitive state."""
+    def _boundary_states(self) -> None:
+        """Ghost and face states of the boundary faces from the current primitive state."""
         st, p = self.stencil, self.params
         apply_boundary_conditions(
             self._w, self.bc_id, self.bc_data, st.bface_cell, st.normal, st.n_internal,
             p.gamma, p.gas_constant, self._ghost, self._w_face,
         )  # fmt: skip
+
+    def _gradients(self) -> None:
+        """Boundary states and least-squares gradients of the current primitive state."""
+        st = self.stencil
+        self._boundary_states()
         lsq_gradients(
             self._w, self._w_face, st.cf_offsets, st.cf_other, st.lsq_weights,
             self._grad, self._w_min, self._w_max,
@@ -263,10 +268,7 @@ class GasModel:
         and face fluxes of the current primitive state."""
         st, p = self.stencil, self.params
         w = self._w
-        apply_boundary_conditions(
-            w, self.bc_id, self.bc_data, st.bface_cell, st.normal, st.n_internal,
-            p.gamma, p.gas_constant, self._ghost, self._w_face,
-        )  # fmt: skip
+        self._boundary_states()
         limit = self._second_order and self._limiter == 1 and not self.freeze_limiter
         if limit:
             column_ranges(w, self._range2)
