@@ -22,6 +22,7 @@ from aajet.post.crossings import (
 )
 from aajet.post.figures_axial import (
     axial_profile_figure,
+    centreline_comparison_figure,
     plot_axial_profile,
     plot_theory_comparison,
     theory_comparison_figure,
@@ -64,6 +65,7 @@ from aajet.post.summary import (
     write_summary_json,
 )
 from aajet.post.tables import (
+    read_axial_csv,
     write_axial_csv,
     write_csv,
     write_gas_exit_csv,
@@ -117,6 +119,7 @@ __all__ = [
     "plot_gas_exit",
     "plot_radial_velocity",
     "plot_region_shares",
+    "centreline_comparison_figure",
     "plot_theory_comparison",
     "plot_turbophoresis",
     "radial_bins",
@@ -131,6 +134,7 @@ __all__ = [
     "turbophoresis",
     "turbophoresis_figure",
     "validate_summary",
+    "read_axial_csv",
     "write_axial_csv",
     "write_csv",
     "write_gas_exit_csv",

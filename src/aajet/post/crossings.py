@@ -165,6 +165,9 @@ class PlaneStatistics:
         Mean u_z over all crossings kept [m/s].
     centerline_axial_velocity : float
         Mean u_z of the crossings with r′ < ``centerline_radius`` [m/s] (NaN if none).
+    centerline_axial_velocity_sem : float
+        Its standard error, std (ddof = 1) / √n [m/s] (NaN below two crossings). Crossings are
+        treated as independent samples.
     centerline_axial_velocity_fit : float
         Fit at r′ = 0 [m/s].
     centerline_radius : float
@@ -187,6 +190,7 @@ class PlaneStatistics:
     regions: RegionShares
     mean_axial_velocity: float
     centerline_axial_velocity: float
+    centerline_axial_velocity_sem: float
     centerline_axial_velocity_fit: float
     centerline_radius: float
     centerline_count: int
@@ -278,6 +282,8 @@ def plane_statistics(
     inner = sel.r < rc
     n_inner = int(np.count_nonzero(inner))
     u_c = float(uz[inner].mean()) if n_inner else math.nan
+    # SEM(u_c) = s / √n, s the sample standard deviation (ddof = 1)
+    u_c_sem = float(uz[inner].std(ddof=1) / math.sqrt(n_inner)) if n_inner > 1 else math.nan
     tur = None
     if gas_centerline_exit_velocity is not None:
         ur = radial_velocity(sel.position, sel.velocity, axis_xy)
@@ -303,6 +309,7 @@ def plane_statistics(
         regions=regions,
         mean_axial_velocity=float(uz.mean()) if sel.count else math.nan,
         centerline_axial_velocity=u_c,
+        centerline_axial_velocity_sem=u_c_sem,
         centerline_axial_velocity_fit=fit.value_at_axis,
         centerline_radius=float(rc),
         centerline_count=n_inner,

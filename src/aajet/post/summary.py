@@ -51,6 +51,7 @@ PLANE_KEYS = (
 PLANE_UNITS = {
     "mean_axial_velocity": "m/s",
     "centerline_axial_velocity": "m/s",
+    "centerline_axial_velocity_sem": "m/s",
     "centerline_axial_velocity_fit": "m/s",
     "region_shares": "1",
     "gstar_max": "1/m",
@@ -92,6 +93,7 @@ def plane_summary(stats: PlaneStatistics) -> dict[str, Any]:
         "crossings_discarded_repeat": sel.discarded_repeat,
         "mean_axial_velocity": stats.mean_axial_velocity,
         "centerline_axial_velocity": stats.centerline_axial_velocity,
+        "centerline_axial_velocity_sem": stats.centerline_axial_velocity_sem,
         "centerline_axial_velocity_fit": stats.centerline_axial_velocity_fit,
         "centerline_radius_m": stats.centerline_radius,
         "centerline_crossings": stats.centerline_count,
@@ -150,6 +152,7 @@ def axial_summary(profile: AxialProfile) -> dict[str, Any]:
             "snapshots": profile.snapshots,
             "samples": profile.samples,
             "bin_width_m": float(np.mean(np.diff(profile.edges))),
+            "axis_radius_m": profile.axis_radius,
             "statistics_start_s": profile.statistics_start,
             "drag_magnitude_max_N": f[i_max] if i_max >= 0 else None,
             "z_at_drag_max_m": c[i_max] if i_max >= 0 else None,

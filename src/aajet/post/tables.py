@@ -1,48 +1,24 @@
 """CSV tables of ``statistics/``: exit_plane.csv, free_jet_plane.csv, regions.csv, axial.csv.
 
 Column names carry their units (``r_m``, ``u_z_mean_m_per_s``, ``drag_magnitude_mean_N``); one
-header line, comma-separated, numbers with 10 significant digits, NaN as ``nan``. Files are
-written atomically (temporary file beside the target, then ``os.replace``).
+header line, comma-separated, numbers written exactly (shortest round-trip text), NaN as
+``nan``. Files are written atomically by :func:`aajet.io.csv_table.write_csv`;
+:func:`read_axial_csv` reads ``axial.csv`` back into an :class:`AxialProfile`.
 """
 
 from __future__ import annotations
 
-import io
+import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from aajet.mesh.io.atomic import atomic_write_text
+from aajet.io.csv_table import read_csv, write_csv
 from aajet.post.axial import AxialProfile
 from aajet.post.crossings import PlaneStatistics
 from aajet.post.gas_profiles import GasExitProfile
-
-
-def _cell(value: object) -> str:
-    if isinstance(value, str):
-        return value
-    if isinstance(value, int | np.integer):
-        return str(int(value))
-    return f"{float(value):.10g}"
-
-
-def write_csv(path: str | os.PathLike, columns: Mapping[str, Sequence]) -> Path:
-    """Write equal-length columns as CSV atomically; returns the path."""
-    names = list(columns)
-    cols = [list(np.asarray(columns[k]).tolist()) for k in names]
-    n = {len(c) for c in cols}
-    if len(n) > 1:
-        raise ValueError(
-            f"write_csv: columns differ in length: {dict(zip(names, n, strict=False))}"
-        )
-    buf = io.StringIO()
-    buf.write(",".join(names) + "\n")
-    for row in zip(*cols, strict=True):
-        buf.write(",".join(_cell(v) for v in row) + "\n")
-    atomic_write_text(path, buf.getvalue())
-    return Path(path)
 
 
 def plane_columns(stats: PlaneStatistics) -> dict[str, np.ndarray]:
@@ -129,4 +105,57 @@ def write_gas_exit_csv(path: str | os.PathLike, gas: GasExitProfile) -> Path:
             "k_m2_per_s2": gas.turbulent_kinetic_energy,
             "epsilon_m2_per_s3": gas.dissipation_rate,
         },
+    )
+
+
+#: Columns of ``axial.csv``, in order (the reader checks them).
+AXIAL_COLUMNS = (
+    "z_inner_m", "z_outer_m", "z_m", "count", "u_z_mean_m_per_s", "u_z_std_m_per_s",
+    "drag_magnitude_mean_N", "drag_z_mean_N", "axis_count", "axis_u_z_mean_m_per_s",
+)  # fmt: skip
+
+
+def read_axial_csv(
+    path: str | os.PathLike,
+    axis_radius: float = math.nan,
+    snapshots: int = 0,
+    nozzle_length: float = math.nan,
+    statistics_start: float = math.nan,
+) -> AxialProfile:
+    """Read ``axial.csv`` (written by :func:`write_axial_csv`) back into an AxialProfile.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    axis_radius, snapshots, nozzle_length, statistics_start
+        The profile's scalars, which the table does not hold ([m], count, [m], [s]); take them
+        from the run's ``summary.json`` and case.
+
+    Raises
+    ------
+    ValueError
+        If a column is missing or the bins are not contiguous.
+    """
+    cols = read_csv(path)
+    missing = [c for c in AXIAL_COLUMNS if c not in cols]
+    if missing:
+        raise ValueError(f"{path}: not an axial.csv table, missing columns {missing}")
+    inner = np.asarray(cols["z_inner_m"], dtype=float)
+    outer = np.asarray(cols["z_outer_m"], dtype=float)
+    if inner.size == 0 or not np.allclose(inner[1:], outer[:-1], rtol=1e-9, atol=0.0):
+        raise ValueError(f"{path}: the axial bins are empty or not contiguous")
+    return AxialProfile(
+        edges=np.append(inner, outer[-1]),
+        count=np.asarray(cols["count"], dtype=np.int64),
+        axial_velocity_mean=np.asarray(cols["u_z_mean_m_per_s"], dtype=float),
+        axial_velocity_std=np.asarray(cols["u_z_std_m_per_s"], dtype=float),
+        drag_magnitude_mean=np.asarray(cols["drag_magnitude_mean_N"], dtype=float),
+        drag_axial_mean=np.asarray(cols["drag_z_mean_N"], dtype=float),
+        axis_count=np.asarray(cols["axis_count"], dtype=np.int64),
+        axis_velocity_mean=np.asarray(cols["axis_u_z_mean_m_per_s"], dtype=float),
+        axis_radius=float(axis_radius),
+        snapshots=int(snapshots),
+        nozzle_length=float(nozzle_length),
+        statistics_start=float(statistics_start),
     )

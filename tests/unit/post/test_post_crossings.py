@@ -72,7 +72,19 @@ def test_centreline_and_mean_velocity_of_a_parabolic_profile(disk_crossings):
     sd = np.sqrt(0.5**2 + (0.01 * u0) ** 2 / 12)  # noise and profile spread inside 0.1 R
     assert st.centerline_axial_velocity == pytest.approx(u0 * (1 - 0.005), abs=5 * sd / n_c**0.5)
     assert st.centerline_axial_velocity_fit == pytest.approx(u0, rel=1e-3)
+    # the standard error is s/√n; s within 10 % of the known spread (n ≈ 500: SE(s)/s ≈ 3 %)
+    assert st.centerline_axial_velocity_sem == pytest.approx(sd / np.sqrt(n_c), rel=0.10)
     assert st.turbophoresis is None
+
+
+def test_centreline_standard_error_matches_the_spread_of_repeated_samples(disk_crossings):
+    """Over 40 independent data sets, the scatter of the centreline mean equals its SEM."""
+    runs = [plane_statistics(disk_crossings(4000, R, u0=100.0, noise=2.0, seed=s), R,
+                             end_time=1.5e-3) for s in range(40)]  # fmt: skip
+    means = np.array([r.centerline_axial_velocity for r in runs])
+    sems = np.array([r.centerline_axial_velocity_sem for r in runs])
+    # the sample std of 40 means has a relative standard error of 1/√78 ≈ 11 %: 35 % is 3 sigma
+    assert means.std(ddof=1) == pytest.approx(np.median(sems), rel=0.35)
 
 
 def test_free_jet_plane_bins_beyond_the_nozzle_radius(disk_crossings):
@@ -108,6 +120,7 @@ def test_empty_and_all_transient_input_does_not_crash():
     st = plane_statistics(empty, R, gas_centerline_exit_velocity=300.0)
     assert st.crossings == 0 and np.isnan(st.mean_axial_velocity)
     assert np.isnan(st.regions.fraction).all() and np.isnan(st.centerline_axial_velocity)
+    assert np.isnan(st.centerline_axial_velocity_sem)
     assert (st.axial_velocity.count == 0).all() and np.isnan(st.concentration.flux).all()
     early = {
         "time": np.array([1e-4]),

@@ -16,7 +16,7 @@ from aajet.post.summary import (
     validate_summary,
     write_summary_json,
 )
-from aajet.post.tables import write_axial_csv, write_plane_csv, write_regions_csv
+from aajet.post.tables import read_axial_csv, write_axial_csv, write_plane_csv, write_regions_csv
 
 R = 0.14e-3
 
@@ -100,9 +100,23 @@ def test_csv_tables_have_units_and_read_back(planes, tmp_path):
     assert np.isnan(jet_csv["gstar_per_m"]).all() and jet_csv.size == 28
     reg = write_regions_csv(tmp_path / "regions.csv", [ex, jet]).read_text().splitlines()
     assert reg[0] == "plane,region,r_inner_m,r_outer_m,count,share,share_sem"
-    assert len(reg) == 7 and reg[1].startswith("exit,1,0,")
+    assert len(reg) == 7 and reg[1].startswith("exit,1,0.0,")
     ax = np.genfromtxt(write_axial_csv(tmp_path / "axial.csv", axial()), delimiter=",", names=True)
     assert "drag_magnitude_mean_N" in ax.dtype.names and ax.size == 75
+
+
+def test_axial_csv_reads_back_exactly(tmp_path):
+    """write_axial_csv → read_axial_csv is the identity on every array (exact float text)."""
+    prof = axial()
+    back = read_axial_csv(write_axial_csv(tmp_path / "axial.csv", prof), axis_radius=7e-5,
+                          snapshots=prof.snapshots, nozzle_length=prof.nozzle_length)  # fmt: skip
+    for name in ("edges", "count", "axial_velocity_mean", "axial_velocity_std",
+                 "drag_magnitude_mean", "drag_axial_mean", "axis_count", "axis_velocity_mean"):  # fmt: skip
+        np.testing.assert_array_equal(getattr(back, name), getattr(prof, name), err_msg=name)
+    assert back.axis_radius == 7e-5 and back.snapshots == prof.snapshots
+    (tmp_path / "bad.csv").write_text("z_m,count\n0.1,3\n")
+    with pytest.raises(ValueError, match="missing columns"):
+        read_axial_csv(tmp_path / "bad.csv")
 
 
 def test_report_lists_run_key_numbers_tables_and_figures(planes, tmp_path):
