@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +61,67 @@ def plot_axial_profile(
     return save_figure(axial_profile_figure(profile, title), path)
 
 
+def centreline_comparison_figure(
+    runs: Sequence[tuple[str, AxialProfile]],
+    theories: Sequence[tuple[str, CentrelineVelocity]],
+    use_axis: bool = True,
+    run_theory: Sequence[int] | None = None,
+    title: str = "Particle velocity: simulation vs 1-D theory",
+) -> Figure:
+    """Simulated centreline particle velocity vs z of runs with 1-D theory curves (Figs. 5–6).
+
+    Top panel: the velocities; bottom panel: each run's deviation from its theory,
+    δ(z) = (u_sim(z) − u_theory(z)) / u_theory(z) in %, which makes differences of a few per cent
+    visible.
+
+    Parameters
+    ----------
+    runs : sequence of (label, AxialProfile)
+        The simulations (z = 0 at the nozzle inlet, like the theory); markers.
+    theories : sequence of (label, CentrelineVelocity)
+        From :func:`aajet.theory.particle_velocity.centreline_velocity`; lines.
+    use_axis : bool
+        Plot the near-axis mean (r′ < axis_radius) rather than the all-particle mean.
+    run_theory : sequence of int, optional
+        Index into ``theories`` of each run's own theory (default: the first for all).
+    """
+    if not runs or not theories:
+        raise ValueError("centreline_comparison_figure: need at least one run and one theory")
+    which = [0] * len(runs) if run_theory is None else list(run_theory)
+    markers = "o^sDv<>p"
+    many = len(runs) + len(theories) > 3
+    with figure_style():
+        fig, (ax, ax_d) = new_figure(
+            2, 1, height=6.4 + (0.3 * len(runs) if many else 0.0), sharex=True,
+            gridspec_kw={"height_ratios": [2.2, 1.0]},
+        )  # fmt: skip
+        for i, (label, theory) in enumerate(theories):
+            style = "-" if i == 0 else (0, (5, 2 + i))
+            ax.plot(theory.z * MM, theory.particle_velocity, linestyle=style, color="k",
+                    lw=1.6 if i == 0 else 1.2, label=label)  # fmt: skip
+        ax_d.axhline(0.0, color="k", lw=1.0)
+        for i, (label, p) in enumerate(runs):
+            series = p.axis_velocity_mean if use_axis else p.axial_velocity_mean
+            style = {"marker": markers[i % len(markers)], "ms": 3.5, "color": f"C{i}"}
+            ax.plot(p.centres * MM, series, ls="none", label=label, **style)
+            ref = theories[which[i]][1]
+            u_ref = np.interp(p.centres, ref.z, ref.particle_velocity)
+            # δ = (u_sim − u_theory) / u_theory
+            ax_d.plot(p.centres * MM, 100.0 * (series - u_ref) / u_ref, ls="-", lw=0.8, **style)
+        _mark_exit(ax, runs[0][1].nozzle_length)
+        _mark_exit(ax_d, runs[0][1].nozzle_length)
+        ax_d.set_xlabel("Axial position z from the nozzle inlet [mm]")
+        ax.set_ylabel("Centreline particle velocity [m/s]")
+        ax_d.set_ylabel("Deviation from theory [%]")
+        ax.set_title(title)
+        if many:  # long legends go below the plot, not over the curves
+            fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
+                       fontsize="small")  # fmt: skip
+        else:
+            ax.legend(loc="best")
+    return fig
+
+
 def theory_comparison_figure(
     profile: AxialProfile,
     theory: CentrelineVelocity,
@@ -68,42 +130,12 @@ def theory_comparison_figure(
     unresolved_label: str = "unresolved CFD-DEM",
     use_axis: bool = True,
 ) -> Figure:
-    """Simulated centreline particle velocity vs z with the 1-D theory (paper Figs. 5–6).
+    """One run (and optionally its unresolved twin) against the 1-D theory (paper Figs. 5–6).
 
-    Parameters
-    ----------
-    profile : AxialProfile
-        The simulation (z = 0 at the nozzle inlet, like the theory).
-    theory : CentrelineVelocity
-        From :func:`aajet.theory.particle_velocity.centreline_velocity`.
-    unresolved : AxialProfile, optional
-        The unresolved (host-cell) twin run.
-    use_axis : bool
-        Plot the near-axis mean (r′ < axis_radius) rather than the all-particle mean.
+    See :func:`centreline_comparison_figure`; ``unresolved`` is the unresolved (host-cell) twin.
     """
-
-    def series(p: AxialProfile) -> np.ndarray:
-        return p.axis_velocity_mean if use_axis else p.axial_velocity_mean
-
-    with figure_style():
-        fig, (ax,) = new_figure(1, 1)
-        ax.plot(theory.z * MM, theory.particle_velocity, "-", color="k", label="1-D theory")
-        ax.plot(profile.centres * MM, series(profile), "o", ms=3.5, color="C0", label=label)
-        if unresolved is not None:
-            ax.plot(
-                unresolved.centres * MM,
-                series(unresolved),
-                "^",
-                ms=3.5,
-                color="C3",
-                label=unresolved_label,
-            )
-        _mark_exit(ax, profile.nozzle_length)
-        ax.set_xlabel("Axial position z from the nozzle inlet [mm]")
-        ax.set_ylabel("Centreline particle velocity [m/s]")
-        ax.set_title("Particle velocity: simulation vs 1-D theory")
-        ax.legend(loc="best")
-    return fig
+    runs = [(label, profile)] + ([(unresolved_label, unresolved)] if unresolved is not None else [])
+    return centreline_comparison_figure(runs, [("1-D theory", theory)], use_axis)
 
 
 def plot_theory_comparison(
