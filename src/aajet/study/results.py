@@ -28,6 +28,7 @@ from aajet.post import (
     write_report,
     write_summary_json,
 )
+from aajet.study.comparison import coupling_label
 from aajet.theory.from_case import centreline_from_case
 
 logger = logging.getLogger(__name__)
@@ -121,7 +122,7 @@ def write_results(
            "axial_velocity_drag.png", plot_axial_profile, axial)  # fmt: skip
     figure("Centreline particle velocity against the 1-D theory (paper Figs. 5-6)",
            "theory_comparison.png", plot_theory_comparison, axial,
-           centreline_from_case(case))  # fmt: skip
+           centreline_from_case(case), label=coupling_label(case))  # fmt: skip
     figure("Radial axial-velocity profiles at the exit and the free-jet plane (paper Fig. 10)",
            "radial_velocity.png", plot_radial_velocity, [exit_stats, jet_stats])  # fmt: skip
     figure("Particle number concentration across the planes (paper Figs. 10, 13)",

@@ -1,0 +1,134 @@
+"""Runs against the 1-D theory (``aajet report``): deviations with known answers, files, errors.
+
+Synthetic run folders are built with the theory's own exit and free-jet velocities scaled by a
+known factor, so every deviation is known exactly; the theory is the independent reference
+(Fanno + Li-type model, checked against spec/physics.md in tests/unit/theory).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from aajet.cli import EXIT_INVALID_INPUT, EXIT_OK, main
+from aajet.config import load_case
+from aajet.config.dump import case_to_toml
+from aajet.io.csv_table import read_csv
+from aajet.post import axial_profile, write_axial_csv
+from aajet.study.comparison import coupling_label, read_run, write_comparison
+from aajet.theory import centreline_from_case
+
+FREE_JET_Z = 7.48e-3
+
+
+def make_run(folder, factor: float, overrides=(), axial_factor: float | None = None):
+    """A run folder whose centreline velocities are ``factor`` × the 1-D theory at both planes."""
+    case = load_case("zhu2021_baseline", list(overrides))
+    theory = centreline_from_case(case)
+    folder.mkdir(parents=True)
+    (folder / "case.resolved.toml").write_text(case_to_toml(case))
+    planes = {}
+    for key, z in (("exit_plane", 7e-3), ("free_jet_plane", FREE_JET_Z)):
+        u = factor * float(np.interp(z, theory.z, theory.particle_velocity))
+        planes[key] = {"z_m": z, "crossings": 1000, "centerline_crossings": 100,
+                       "centerline_axial_velocity": u, "centerline_axial_velocity_sem": 0.1,
+                       "mean_axial_velocity": 0.95 * u}  # fmt: skip
+    stats = folder / "statistics"
+    stats.mkdir()
+    summary = {"simulated_time_s": 1.5e-3, **planes, "axial": {"snapshots": 1}}
+    (stats / "summary.json").write_text(json.dumps(summary))
+    z, u = axial_samples(theory, axial_factor or factor)
+    zero = np.zeros_like(z)
+    snap = {
+        "time": 1e-3,
+        "position": np.column_stack([zero, zero, z]),
+        "velocity": np.column_stack([zero, zero, u]),
+        "drag_force": np.zeros((z.size, 3)),
+    }
+    profile = axial_profile([snap], z_max=7.5e-3, nozzle_radius=0.14e-3, nozzle_length=7e-3)
+    write_axial_csv(stats / "axial.csv", profile)
+    return folder
+
+
+def axial_samples(theory, factor: float):
+    """Particles on the axis at 300 positions, moving at ``factor`` × the theory."""
+    z = np.linspace(0.0, 7.49e-3, 300)
+    return z, factor * np.interp(z, theory.z, theory.particle_velocity)
+
+
+@pytest.fixture
+def two_runs(tmp_path):
+    semi = make_run(tmp_path / "semi", 0.996)
+    unres = make_run(tmp_path / "unres", 1.031,
+                     ["coupling.method=unresolved", "coupling.kernel=host_cell"])  # fmt: skip
+    return semi, unres
+
+
+def test_deviations_equal_the_imposed_factors_and_the_closest_run_is_named(two_runs, tmp_path):
+    result = write_comparison([read_run(p) for p in two_runs], tmp_path / "cmp")
+    semi, unres = result["rows"]
+    assert semi["exit_deviation_from_theory"] == pytest.approx(-0.004, abs=1e-12)
+    assert unres["exit_deviation_from_theory"] == pytest.approx(0.031, abs=1e-12)
+    assert semi["free_jet_deviation_from_theory"] == pytest.approx(-0.004, abs=1e-12)
+    assert result["closest_at_exit"] == "semi"
+    assert unres["coupling"] == "unresolved CFD-DEM (host_cell)"
+    assert semi["coupling"] == "semi-resolved CFD-DEM (double_cosine, κ = 3)"
+    ref = centreline_from_case(load_case("zhu2021_baseline")).exit_particle_velocity
+    assert semi["exit_theory_velocity_m_per_s"] == pytest.approx(ref, rel=1e-6)
+
+
+def test_files_are_written_and_read_back(two_runs, tmp_path):
+    out = tmp_path / "cmp"
+    write_comparison([read_run(p) for p in two_runs], out)
+    for name in ("comparison.md", "comparison.csv", "comparison.json",
+                 "figures/centreline_comparison.png"):  # fmt: skip
+        assert (out / name).stat().st_size > 0, name
+    table = read_csv(out / "comparison.csv")
+    np.testing.assert_allclose(table["exit_deviation_from_theory"], [-0.004, 0.031], atol=1e-12)
+    text = (out / "comparison.md").read_text()
+    assert "Closest to the theory at the nozzle exit: **semi**" in text
+    assert "-0.40 %" in text and "+3.10 %" in text
+    assert "![centreline](figures/centreline_comparison.png)" in text
+
+
+def test_read_run_restores_the_axial_profile(two_runs):
+    run = read_run(two_runs[0])
+    z, u = axial_samples(centreline_from_case(run.case), 0.996)
+    # the bin means of the samples, computed here independently of axial_profile
+    idx = np.searchsorted(run.axial.edges, z, side="right") - 1
+    n = np.bincount(idx, minlength=run.axial.count.size)
+    mean = np.bincount(idx, weights=u, minlength=n.size) / np.maximum(n, 1)
+    np.testing.assert_array_equal(run.axial.axis_count, n)
+    np.testing.assert_allclose(run.axial.axis_velocity_mean[n > 0], mean[n > 0], rtol=1e-12)
+    assert run.axial.nozzle_length == 7e-3 and run.axial.axis_radius == pytest.approx(0.07e-3)
+
+
+def test_different_operating_points_get_their_own_theory(tmp_path):
+    low = make_run(tmp_path / "low", 1.0, ["gas.inlet_total_pressure=0.43 MPa"])
+    high = make_run(tmp_path / "high", 1.0)
+    rows = write_comparison([read_run(low), read_run(high)], tmp_path / "cmp")["rows"]
+    assert rows[0]["exit_deviation_from_theory"] == pytest.approx(0.0, abs=1e-12)
+    assert rows[1]["exit_deviation_from_theory"] == pytest.approx(0.0, abs=1e-12)
+    assert rows[0]["exit_theory_velocity_m_per_s"] < rows[1]["exit_theory_velocity_m_per_s"]
+
+
+def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_path, capsys):
+    out = tmp_path / "cli"
+    assert main(["report", *map(str, two_runs), "--out", str(out)]) == EXIT_OK
+    text = capsys.readouterr().out
+    assert "closest to the theory at the exit: semi" in text and "(+3.10 %)" in text
+    assert (out / "comparison.md").is_file()
+    assert main(["report", *map(str, two_runs), "--json", "--out", str(out)]) == EXIT_OK
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["closest_at_exit"] == "semi" and len(doc["rows"]) == 2
+    (tmp_path / "empty").mkdir()
+    assert main(["report", str(tmp_path / "empty")]) == EXIT_INVALID_INPUT
+    err = capsys.readouterr().err
+    assert "not a finished run folder" in err and "statistics/summary.json" in err
+
+
+def test_coupling_label_of_the_gaussian_kernel():
+    case = load_case("quickstart", ["coupling.kernel=gaussian", "coupling.support_factor=2.5"])
+    assert coupling_label(case) == "semi-resolved CFD-DEM (gaussian, κ = 2.5)"
