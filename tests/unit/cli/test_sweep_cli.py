@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -109,3 +110,18 @@ def test_unreachable_scheduler_is_invalid_input(tmp_path, capsys):
     assert code == EXIT_INVALID_INPUT
     err = capsys.readouterr().err
     assert "--scheduler = 'tcp://127.0.0.1:9': cannot connect to the Dask scheduler" in err
+
+
+def test_output_into_a_closed_pipe_is_not_an_error(monkeypatch):
+    """``aajet sweep ... --dry-run | head -1``: the reader leaves, the command exits 0 quietly."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader (head) has gone: every write raises BrokenPipeError
+    stream = open(write_end, "w", buffering=1)  # line-buffered: each print() writes
+    monkeypatch.setattr(sys, "stdout", stream)
+    try:
+        assert main(["sweep", "zhu2021_operating_grid", "--dry-run"]) == EXIT_OK
+        stream.write("x\n")  # stdout now points at /dev/null: later writes succeed
+        stream.flush()
+    finally:
+        monkeypatch.undo()
+        stream.close()
