@@ -1,4 +1,5 @@
-"""The comparison report of a sweep: ``comparison.csv``, ``figures/*.png`` and ``report.md``.
+"""The comparison report of a sweep: ``comparison.csv``, ``figures/*.png``, ``report.md`` and
+``theory/`` (the finished cases against the 1-D theory, as ``aajet report`` writes it).
 
 For every varied parameter the figures show, against that parameter, the axial particle
 velocity (mean and centreline) at the nozzle exit and the free-jet section, the region shares
@@ -35,6 +36,7 @@ class SweepReport:
     report: Path
     comparison: Path
     figures: list[Path] = field(default_factory=list)
+    theory: Path | None = None
 
 
 def _fmt(value: float, digits: str = ".4g") -> str:
@@ -70,11 +72,34 @@ def _results_table(spec: SweepSpec, outcomes: Mapping[str, CaseOutcome]) -> str:
     return markdown_table(header, rows)
 
 
+def _theory_comparison(spec: SweepSpec, outcomes: Mapping[str, CaseOutcome]) -> Path | None:
+    """``theory/``: the finished cases against the 1-D theory (``aajet report``), or None.
+
+    Cases whose folder is not a complete ``aajet run`` folder (another runner) are left out.
+    """
+    from aajet.study.comparison import read_run, write_comparison
+
+    runs = []
+    for sc in spec.cases:
+        outcome = outcomes.get(sc.name, CaseOutcome(sc.name))
+        if outcome.status != "finished" or outcome.summary_path is None:
+            continue
+        try:
+            runs.append(read_run(Path(outcome.summary_path).parent.parent))
+        except (OSError, ValueError) as error:
+            logger.info("case %s left out of the theory comparison: %s", sc.name, error)
+    if not runs:
+        return None
+    write_comparison(runs, spec.output / "theory")
+    return spec.output / "theory" / "comparison.md"
+
+
 def _report_text(
     spec: SweepSpec,
     outcomes: Mapping[str, CaseOutcome],
     figures: Sequence[tuple[str, str, Path]],
     folder: Path,
+    theory: Path | None = None,
 ) -> str:
     statuses = [outcomes.get(sc.name, CaseOutcome(sc.name)) for sc in spec.cases]
     finished = sum(o.status == "finished" for o in statuses)
@@ -124,6 +149,12 @@ def _report_text(
         lines += ["## Figures", ""]
         for key, title, path in figures:
             lines += [f"### {title}", "", f"![{key}]({path.relative_to(folder).as_posix()})", ""]
+    if theory is not None:
+        rel = theory.parent.relative_to(folder).as_posix()
+        lines += ["## Against the 1-D theory", "",
+                  f"Centreline particle velocity of every finished case against the 1-D theory "
+                  f"of its operating point (`aajet report`): table in `{rel}/comparison.md`.", "",
+                  f"![centreline]({rel}/figures/centreline_comparison.png)", ""]  # fmt: skip
     return "\n".join(lines)
 
 
@@ -146,7 +177,8 @@ def write_sweep_report(spec: SweepSpec, outcomes: Mapping[str, CaseOutcome]) -> 
         header_comment=f"aajet sweep {spec.name}: one row per case; NaN where not available",
     )
     figures = write_figures(spec, outcomes, folder / "figures")
+    theory = _theory_comparison(spec, outcomes)
     report = folder / "report.md"
-    atomic_write_text(report, _report_text(spec, outcomes, figures, folder))
+    atomic_write_text(report, _report_text(spec, outcomes, figures, folder, theory))
     logger.info("wrote the sweep report %s", report)
-    return SweepReport(report, csv_path, [path for _, _, path in figures])
+    return SweepReport(report, csv_path, [path for _, _, path in figures], theory)

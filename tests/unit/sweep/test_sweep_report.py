@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import math
+import sys
+from pathlib import Path
 
+import pytest
 from sweep_stand_in import synthetic_summary
 
 from aajet.io import read_csv
@@ -69,3 +73,26 @@ def test_no_finished_case_gives_tables_but_no_figures(tmp_path):
         encoding="utf-8"
     )
     assert list(read_csv(written.comparison)["status"]) == ["pending"] * 9
+
+
+def test_finished_aajet_run_folders_are_compared_with_the_theory(tmp_path):
+    """The report's theory section: every finished case against its 1-D theory."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "study"))
+    from run_folder import make_run
+
+    spec = _spec(tmp_path)
+    outcomes = {}
+    for sc, factor in zip(spec.cases, (0.99, 1.02, 1.0), strict=True):
+        folder = make_run(spec.output / "cases" / sc.name, factor)
+        summary = folder / "statistics" / "summary.json"
+        outcomes[sc.name] = CaseOutcome(sc.name, "finished", summary_path=summary,
+                                        summary=json.loads(summary.read_text()))  # fmt: skip
+    outcomes[spec.cases[2].name] = CaseOutcome(spec.cases[2].name, "failed", error={})
+    written = write_sweep_report(spec, outcomes)
+    assert written.theory == spec.output / "theory" / "comparison.md"
+    rows = read_csv(spec.output / "theory" / "comparison.csv")
+    assert list(rows["run"]) == [spec.cases[0].name, spec.cases[1].name]  # not the failed one
+    assert list(rows["exit_deviation_from_theory"]) == pytest.approx([-0.01, 0.02], abs=1e-12)
+    report = written.report.read_text(encoding="utf-8")
+    assert "## Against the 1-D theory" in report
+    assert "![centreline](theory/figures/centreline_comparison.png)" in report
