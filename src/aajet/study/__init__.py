@@ -3,7 +3,7 @@
 Sits at the top of the library (with ``sweep``), above simulation, io, post and theory.
 """
 
-from aajet.study.gas_stage import gas_cache_key, solve_gas, steady_gas
+from aajet.study.gas_stage import gas_cache_key, gas_ready, solve_gas, steady_gas
 from aajet.study.pipeline import run_case
 
-__all__ = ["gas_cache_key", "run_case", "solve_gas", "steady_gas"]
+__all__ = ["gas_cache_key", "gas_ready", "run_case", "solve_gas", "steady_gas"]

@@ -159,6 +159,14 @@ def solve_gas(
     return model, summary
 
 
+def gas_ready(case: Case, cache_dir: Path) -> bool:
+    """True if ``cache_dir`` holds a valid steady gas state of ``case`` (sweep gas probe)."""
+    folder = Path(cache_dir) / gas_cache_key(case)
+    if not folder.is_dir():
+        return False
+    return CheckpointManager(folder, keep_last=1).latest_valid() is not None
+
+
 def steady_gas(
     case: Case,
     mesh: Mesh,

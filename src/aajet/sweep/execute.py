@@ -16,6 +16,14 @@ that a local cluster's spawned workers inherit from the calling process).
 
 A case is *finished* when its ``statistics/summary.json`` exists and parses as a JSON object;
 a failed case has ``FAILED.json`` (error type, message, traceback) instead.
+
+Optionally, the runner's module also defines::
+
+    gas_ready(case: aajet.config.Case, gas_cache_dir: pathlib.Path) -> bool
+
+True once the gas steady state of ``case`` is in the cache. The sweep then starts the other
+cases of a gas group as soon as the first one has cached its gas state, rather than when it has
+finished (``aajet.study`` defines it).
 """
 
 from __future__ import annotations
@@ -76,6 +84,21 @@ def resolve_runner(path: str) -> Runner:
     if not callable(obj):
         raise TypeError(f"runner {path!r} is a {type(obj).__name__}, not a function")
     return obj
+
+
+GasProbe = Callable[[Case, Path], bool]
+
+
+def resolve_gas_probe(path: str) -> GasProbe | None:
+    """The ``gas_ready`` function of the runner's module (see the contract), or None."""
+    module_name, sep, _ = path.partition(":")
+    if not sep:
+        module_name = path.rpartition(".")[0]
+    try:
+        probe = getattr(importlib.import_module(module_name), "gas_ready", None)
+    except ImportError:
+        return None
+    return probe if callable(probe) else None
 
 
 def runner_problem(path: str) -> str | None:

@@ -7,9 +7,10 @@ its workers must see the same file system and have ``aajet`` and the runner inst
 
 Cases with the same :func:`~aajet.sweep.spec.gas_key` share one gas steady state, which the
 runner caches in ``<output>/gas_cache``. Per gas key, one case runs first; the others of its
-group are submitted once it has finished (if it failed, the next one is tried alone), so no two
-workers compute the same gas state at once. A group with a finished case from an earlier run has
-its gas state cached already and runs at once.
+group are submitted once its gas state is cached (when the runner's module has a ``gas_ready``
+probe, polled every :data:`GAS_POLL_SECONDS`) or else once it has finished (if it failed, the
+next one is tried alone), so no two workers compute the same gas state at once. A group with a
+finished case from an earlier run has its gas state cached already and runs at once.
 
 After each completed case, ``<output>/sweep_state.json`` is rewritten atomically.
 """
@@ -19,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import time
 import uuid
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -28,6 +30,7 @@ from aajet.io import write_json
 from aajet.sweep.execute import (
     error_record,
     execute_case,
+    resolve_gas_probe,
     runner_problem,
     write_failure,
 )
@@ -45,6 +48,8 @@ from aajet.sweep.spec import SweepCase, SweepSpec
 logger = logging.getLogger(__name__)
 
 GAS_CACHE = "gas_cache"
+#: How often the gas caches of waiting groups are probed [s].
+GAS_POLL_SECONDS = 2.0
 
 
 def default_workers() -> int:
@@ -111,6 +116,7 @@ class _Scheduler:
         self.running: dict[str, SweepCase] = {}
         self.waiting: dict[str, list[SweepCase]] = {}
         self.leaders: set[str] = set()
+        self.gas_ready = resolve_gas_probe(spec.runner)
 
     def submit(self, sc: SweepCase) -> None:
         future = self.client.submit(
@@ -153,8 +159,33 @@ class _Scheduler:
             self.waiting[sc.gas_key] = rest[1:]
             self.submit(rest[0])
 
+    def _release_cached_groups(self) -> None:
+        """Submit the waiting cases of every group whose gas state the probe finds cached."""
+        for key, rest in list(self.waiting.items()):
+            try:
+                ready = bool(rest) and self.gas_ready(rest[0].case, self.gas_dir)
+            except Exception as exc:  # a probe must not stop the sweep
+                logger.debug("gas probe for %s failed: %s", key, exc)
+                ready = False
+            if ready:
+                logger.info("gas key %s: gas state cached; submitting %d cases", key, len(rest))
+                del self.waiting[key]
+                for other in rest:
+                    self.submit(other)
+
+    def _completed(self) -> Iterator[Any]:
+        """The futures as they complete; while groups wait on a gas probe, poll their caches."""
+        while not self.queue.is_empty():
+            if self.gas_ready is None or not self.waiting:
+                yield next(self.queue)
+            elif self.queue.has_ready():
+                yield from self.queue.next_batch(block=False)
+            else:
+                self._release_cached_groups()
+                time.sleep(GAS_POLL_SECONDS)
+
     def outcomes(self) -> Iterator[CaseOutcome]:
-        for future in self.queue:
+        for future in self._completed():
             sc = self.running.pop(future.key)
             try:
                 record = future.result()

@@ -7,6 +7,10 @@ the same computation at once would both log it) only when it is missing. Two log
 ``gas_cache_dir`` let the tests count: ``stand_in_calls.log`` (one line per call, the case
 name) and ``stand_in_gas.log`` (one line per gas computation, the gas key).
 
+With the environment variable ``AAJET_SWEEP_STAND_IN_CASE_SECONDS`` set, each case sleeps that
+long after its gas state (the coupled run), and ``stand_in_times.log`` gets one line
+``name,start,end`` (``time.time()``) per call. :func:`gas_ready` is the runner module's gas probe.
+
 A case whose name contains one of the comma-separated texts of the environment variable
 ``AAJET_SWEEP_STAND_IN_REJECT`` fails (after its gas state is cached). Workers of a local Dask
 cluster inherit the environment and ``sys.path`` of the process that spawns them, so a test sets
@@ -26,8 +30,10 @@ from aajet.io import write_json
 from aajet.sweep import gas_key
 
 REJECT_ENV = "AAJET_SWEEP_STAND_IN_REJECT"
+CASE_SECONDS_ENV = "AAJET_SWEEP_STAND_IN_CASE_SECONDS"
 CALLS_LOG = "stand_in_calls.log"
 GAS_LOG = "stand_in_gas.log"
+TIMES_LOG = "stand_in_times.log"
 GAS_SECONDS = 0.3
 
 
@@ -66,9 +72,15 @@ def synthetic_summary(case: Case) -> dict[str, Any]:
     }
 
 
+def gas_ready(case: Case, gas_cache_dir: Path) -> bool:
+    """The gas probe of the runner contract: the synthetic gas state file exists."""
+    return (Path(gas_cache_dir) / f"{gas_key(case)}.json").is_file()
+
+
 def run_case(case: Case, out_dir: Path, gas_cache_dir: Path | None) -> dict[str, Any]:
     """The stand-in runner: cached synthetic gas state, synthetic summary.json."""
     start = time.perf_counter()
+    wall_start = time.time()
     cache = Path(gas_cache_dir)
     _append(cache / CALLS_LOG, case.name)
     key = gas_key(case)
@@ -77,6 +89,10 @@ def run_case(case: Case, out_dir: Path, gas_cache_dir: Path | None) -> dict[str,
         _append(cache / GAS_LOG, key)
         time.sleep(GAS_SECONDS)
         write_json(state, {"gas_key": key, "inlet_total_pressure": case.gas.inlet_total_pressure})
+    case_seconds = float(os.environ.get(CASE_SECONDS_ENV, "0"))
+    if case_seconds > 0.0:
+        time.sleep(case_seconds)
+        _append(cache / TIMES_LOG, f"{case.name},{wall_start!r},{time.time()!r}")
     rejected = [t for t in os.environ.get(REJECT_ENV, "").split(",") if t]
     if any(text in case.name for text in rejected):
         raise ValueError(f"the stand-in runner rejects {case.name}")

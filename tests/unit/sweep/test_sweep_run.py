@@ -7,10 +7,10 @@ from __future__ import annotations
 import collections
 import math
 
-from sweep_stand_in import CALLS_LOG, GAS_LOG, REJECT_ENV, read_log
+from sweep_stand_in import CALLS_LOG, CASE_SECONDS_ENV, GAS_LOG, REJECT_ENV, TIMES_LOG, read_log
 
 from aajet.io import read_csv, read_json
-from aajet.sweep import FAILED_FILE, STATE_FILE, SUMMARY_FILE, load_sweep, run_sweep
+from aajet.sweep import FAILED_FILE, STATE_FILE, SUMMARY_FILE, load_sweep, run_sweep, runner
 
 
 def _check_csv_equals_summaries(spec, result):
@@ -131,3 +131,24 @@ def test_existing_scheduler_and_changed_settings(tiny_sweep_file, caplog):
         again = run_sweep(load_sweep(tiny_sweep_file), address, report=False)
     assert again.ok and again.skipped == []
     assert "finished with other settings; running it again" in caplog.text
+
+
+def test_the_rest_of_a_gas_group_starts_once_its_gas_state_is_cached(tiny_sweep_file, monkeypatch):
+    """With a gas probe, a group's other cases start while its first case is still running."""
+    monkeypatch.setenv(CASE_SECONDS_ENV, "4")  # each case runs 4 s after its 0.3 s gas state
+    monkeypatch.setattr(runner, "GAS_POLL_SECONDS", 0.2)
+    spec = load_sweep(tiny_sweep_file)
+    result = run_sweep(spec, n_workers=4, report=False)
+    assert result.ok
+    gas_dir = spec.output / "gas_cache"
+    times = {}
+    for line in (gas_dir / TIMES_LOG).read_text(encoding="utf-8").split():
+        name, start, end = line.split(",")
+        times[name] = (float(start), float(end))
+    for leader, follower in ((spec.cases[0], spec.cases[1]), (spec.cases[2], spec.cases[3])):
+        assert times[follower.name][0] < times[leader.name][1] - 1.0  # overlapped by > 1 s
+    # and still each gas state computed once
+    assert collections.Counter(read_log(gas_dir / GAS_LOG)) == {
+        spec.cases[0].gas_key: 1,
+        spec.cases[2].gas_key: 1,
+    }
