@@ -9,7 +9,6 @@ atomically and checksummed, so a crash during the write never leaves a corrupt c
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import math
 import sys
@@ -20,7 +19,8 @@ from typing import Any
 import numpy as np
 
 from aajet import __version__
-from aajet.config import Case, case_to_toml
+from aajet.config import Case
+from aajet.config.identity import gas_state_key
 from aajet.gas import GasModel, GasParams
 from aajet.gas.diagnostics import centerline, exit_plane, first_shock_cell, inflow_outflow
 from aajet.gas.initial import nozzle_initial_guess
@@ -29,25 +29,9 @@ from aajet.mesh import Mesh
 
 logger = logging.getLogger(__name__)
 
-#: Bump when the solver changes so that old cached steady states are not reused.
-GAS_CACHE_VERSION = 1
-
-
-def gas_cache_key(case: Case) -> str:
-    """16 hex digits identifying the steady gas state of ``case``.
-
-    SHA-256 of the resolved ``[mesh]`` and ``[gas]`` tables (as written by
-    :func:`aajet.config.case_to_toml`) and :data:`GAS_CACHE_VERSION`; the case name, particles,
-    coupling, run and output settings do not enter.
-    """
-    text = case_to_toml(case)
-    tables = []
-    for name in ("mesh", "gas"):
-        start = text.index(f"\n[{name}]\n")
-        end = text.find("\n[", start + 1)
-        tables.append(text[start : end if end >= 0 else None])
-    digest = hashlib.sha256(f"v{GAS_CACHE_VERSION}\n".encode() + "".join(tables).encode())
-    return digest.hexdigest()[:16]
+#: The cache key of a case's steady gas state (:func:`aajet.config.identity.gas_state_key`,
+#: shared with the sweeps' gas groups).
+gas_cache_key = gas_state_key
 
 
 def centerline_positions(model: GasModel) -> np.ndarray:

@@ -7,10 +7,10 @@ import hashlib
 import json
 import re
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 from aajet.config import Case
+from aajet.config.identity import gas_state_key
 
 #: Short names of common keys in case-name slugs; other keys use their last part.
 SHORT_NAMES = {
@@ -36,30 +36,15 @@ def _digest(payload: Mapping[str, Any]) -> str:
 def gas_key(case: Case) -> str:
     """Return the hash that identifies the gas steady state of ``case``.
 
-    Two cases with the same key have identical resolved ``[mesh]`` and ``[gas]`` sections, so
-    their gas-only steady state is the same and computed once (the run driver caches it).
-
-    Parameters
-    ----------
-    case : a validated case.
+    Two cases with the same key have identical resolved ``[mesh]`` and ``[gas]`` sections (and,
+    for an imported mesh, the same mesh file), so their gas-only steady state is the same and
+    computed once: it is the run driver's cache key, :func:`aajet.config.identity.gas_state_key`.
 
     Returns
     -------
-    16 hex digits of the SHA-256 of the resolved ``[mesh]`` and ``[gas]`` values (SI floats,
-    written exactly); for an imported mesh, the mesh file's size and modification time are
-    included as well.
+    16 hex digits.
     """
-    payload: dict[str, Any] = {
-        "kind": "aajet-gas-key-1",
-        "mesh": _section_values(case.mesh),
-        "gas": _section_values(case.gas),
-    }
-    if case.mesh.imported and case.mesh.path:
-        mesh_path = Path(case.mesh.path)
-        if mesh_path.exists():
-            stat = mesh_path.stat()
-            payload["mesh_file"] = [str(mesh_path.resolve()), stat.st_size, stat.st_mtime_ns]
-    return _digest(payload)
+    return gas_state_key(case)
 
 
 def case_fingerprint(case: Case) -> str:
