@@ -203,3 +203,15 @@ def test_bundled_operating_grid():
     baseline = load_case("zhu2021_baseline")
     centre = spec.cases[4].case  # 0.60 MPa, 0.04 g/s: the baseline itself
     assert centre.gas == baseline.gas and centre.particles == baseline.particles
+
+
+def test_bundled_quickstart_operating_grid_is_the_same_grid_on_the_quickstart_case():
+    grid = load_sweep("zhu2021_operating_grid")
+    quick = load_sweep("quickstart_operating_grid")
+    assert quick.base == "quickstart" and quick.mode == "grid" and len(quick.cases) == 9
+    assert quick.parameters == grid.parameters
+    for q, g in zip(quick.cases, grid.cases, strict=True):
+        assert q.case.gas.inlet_total_pressure == g.case.gas.inlet_total_pressure
+        assert q.case.particles.mass_flow_rate == g.case.particles.mass_flow_rate
+        assert q.case.mesh == load_case("quickstart").mesh
+        assert q.case.run.end_time == pytest.approx(1.0e-3)
