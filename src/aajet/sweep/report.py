@@ -90,7 +90,11 @@ def _theory_comparison(spec: SweepSpec, outcomes: Mapping[str, CaseOutcome]) -> 
             logger.info("case %s left out of the theory comparison: %s", sc.name, error)
     if not runs:
         return None
-    write_comparison(runs, spec.output / "theory")
+    try:
+        write_comparison(runs, spec.output / "theory")
+    except (OSError, ValueError, RuntimeError) as error:  # the rest of the report still counts
+        logger.warning("theory comparison of the sweep not written: %s", error)
+        return None
     return spec.output / "theory" / "comparison.md"
 
 
