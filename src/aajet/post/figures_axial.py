@@ -96,9 +96,9 @@ def centreline_comparison_figure(
             gridspec_kw={"height_ratios": [2.2, 1.0]},
         )  # fmt: skip
         for i, (label, theory) in enumerate(theories):
-            style = "-" if i == 0 else (0, (5, 2 + i))
+            style = ("-", "--", ":", "-.")[i % 4]
             ax.plot(theory.z * MM, theory.particle_velocity, linestyle=style, color="k",
-                    lw=1.6 if i == 0 else 1.2, label=label)  # fmt: skip
+                    lw=1.6 if i == 0 else 1.3, label=label)  # fmt: skip
         ax_d.axhline(0.0, color="k", lw=1.0)
         for i, (label, p) in enumerate(runs):
             series = p.axis_velocity_mean if use_axis else p.axial_velocity_mean

@@ -75,6 +75,37 @@ def coupling_label(case: Case) -> str:
     return f"{method} CFD-DEM ({c.kernel}, κ = {c.support_factor:g})"
 
 
+#: Sections whose keys never distinguish runs in a legend (names, descriptions, output folders).
+_UNLABELLED_SECTIONS = ("case", "output")
+
+
+def differing_settings(cases: Sequence[Case]) -> list[str]:
+    """The ``section.key`` names whose values differ among ``cases``, in case-file order."""
+    from aajet.config.sections import SECTION_TYPES
+
+    keys = []
+    for name, section_type in SECTION_TYPES.items():
+        if name in _UNLABELLED_SECTIONS:
+            continue
+        for key, spec in section_type.specs().items():
+            shown = {repr(spec.show(getattr(getattr(c, name), key))) for c in cases}
+            if len(shown) > 1:
+                keys.append(f"{name}.{key}")
+    return keys
+
+
+def settings_text(case: Case, keys: Sequence[str], most: int = 3) -> str:
+    """``'inlet_total_pressure = 0.43 MPa, mass_flow_rate = 0.02 g/s'`` for the given keys."""
+    from aajet.config.sections import SECTION_TYPES
+
+    parts = []
+    for dotted in keys[:most]:
+        name, key = dotted.split(".", 1)
+        value = SECTION_TYPES[name].specs()[key].show(getattr(getattr(case, name), key))
+        parts.append(f"{key} = {value}")
+    return ", ".join(parts) + (", …" if len(keys) > most else "")
+
+
 def read_run(path: str | Path) -> RunRecord:
     """Load a run folder written by ``aajet run``.
 
@@ -111,11 +142,13 @@ def comparison_rows(
     runs: Sequence[RunRecord], theories: Sequence[CentrelineVelocity]
 ) -> list[dict[str, Any]]:
     """One row per run: centreline velocities at both planes, theory and deviation (SI)."""
+    keys = differing_settings([r.case for r in runs])
     rows = []
     for run, theory in zip(runs, theories, strict=True):
         row: dict[str, Any] = {
             "run": run.path.name,
             "case": run.case.case.name,
+            "settings": settings_text(run.case, keys, most=len(keys)),
             "coupling": coupling_label(run.case),
             "drag": run.case.coupling.drag,
             "simulated_time_s": _number(run.summary.get("simulated_time_s")),
@@ -168,14 +201,15 @@ def _velocity(value: float, sem: float) -> str:
 
 
 def _markdown(rows: list[dict[str, Any]], runs: Sequence[RunRecord], figure: str | None) -> str:
-    header = ["run", "coupling", "plane", "crossings (centreline)", "u_c simulated [m/s]",
-              "u_c 1-D theory [m/s]", "deviation", "mean u_z [m/s]"]  # fmt: skip
+    header = ["run", "settings that differ", "coupling", "plane", "crossings (centreline)",
+              "u_c simulated [m/s]", "u_c 1-D theory [m/s]", "deviation",
+              "mean u_z [m/s]"]  # fmt: skip
     table = []
     for i, row in enumerate(rows):
         for _, short in PLANES:
             p = short.replace(" ", "_")
             table.append([
-                f"[{i + 1}] {row['run']}", row["coupling"], short,
+                f"[{i + 1}] {row['run']}", row["settings"] or "–", row["coupling"], short,
                 f"{row[f'{p}_crossings']} ({row[f'{p}_centerline_crossings']})",
                 _velocity(row[f"{p}_centerline_velocity_m_per_s"],
                           row[f"{p}_centerline_velocity_sem_m_per_s"]),
@@ -210,6 +244,28 @@ def _markdown(rows: list[dict[str, Any]], runs: Sequence[RunRecord], figure: str
     return "\n".join(lines) + "\n"
 
 
+def _legend_labels(
+    runs: Sequence[RunRecord], group: Sequence[int], n_theories: int
+) -> tuple[list[str], list[str]]:
+    """Short legend texts of the runs and of the theories.
+
+    A run is named by its coupling when that is unique, else by ``[i]`` and the settings in
+    which the runs differ; a theory by the settings in which the operating points differ.
+    """
+    couplings = [coupling_label(r.case) for r in runs]
+    if len(set(couplings)) == len(couplings):
+        run_labels = couplings
+    else:
+        keys = differing_settings([r.case for r in runs])
+        run_labels = [f"[{i + 1}] " + (settings_text(r.case, keys) or r.path.name)
+                      for i, r in enumerate(runs)]  # fmt: skip
+    if n_theories == 1:
+        return run_labels, ["1-D theory"]
+    first = [runs[group.index(k)].case for k in range(n_theories)]
+    keys = differing_settings(first)
+    return run_labels, [f"1-D theory: {settings_text(c, keys)}" for c in first]
+
+
 def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, Any]:
     """Write comparison.md, comparison.csv, comparison.json and the figure into ``out``.
 
@@ -228,16 +284,10 @@ def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, An
     files = []
     figure: str | None = FIGURE
     try:
-        labels = ["1-D theory"] if len(solutions) == 1 else [
-            "1-D theory: " + ", ".join(runs[i].path.name for i, g in enumerate(group) if g == k)
-            for k in range(len(solutions))
-        ]  # fmt: skip
-        couplings = [coupling_label(r.case) for r in runs]
-        if len(set(couplings)) < len(couplings):  # the coupling alone does not name a run
-            couplings = [f"[{i + 1}] {c}" for i, c in enumerate(couplings)]
+        labels = _legend_labels(runs, group, len(solutions))
         fig = centreline_comparison_figure(
-            [(c, r.axial) for c, r in zip(couplings, runs, strict=True)],
-            list(zip(labels, solutions, strict=True)),
+            [(label, r.axial) for label, r in zip(labels[0], runs, strict=True)],
+            list(zip(labels[1], solutions, strict=True)),
             run_theory=group,
         )
         files.append(save_figure(fig, out / FIGURE))

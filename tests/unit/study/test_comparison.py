@@ -16,7 +16,12 @@ from run_folder import axial_samples, make_run
 from aajet.cli import EXIT_INVALID_INPUT, EXIT_OK, main
 from aajet.config import load_case
 from aajet.io.csv_table import read_csv
-from aajet.study.comparison import coupling_label, read_run, write_comparison
+from aajet.study.comparison import (
+    coupling_label,
+    differing_settings,
+    read_run,
+    write_comparison,
+)
 from aajet.theory import centreline_from_case
 
 
@@ -74,6 +79,12 @@ def test_different_operating_points_get_their_own_theory(tmp_path):
     assert rows[0]["exit_deviation_from_theory"] == pytest.approx(0.0, abs=1e-12)
     assert rows[1]["exit_deviation_from_theory"] == pytest.approx(0.0, abs=1e-12)
     assert rows[0]["exit_theory_velocity_m_per_s"] < rows[1]["exit_theory_velocity_m_per_s"]
+    # what tells the runs apart, for the legend and the table
+    assert differing_settings([read_run(low).case, read_run(high).case]) == [
+        "gas.inlet_total_pressure"
+    ]
+    assert rows[0]["settings"] == "inlet_total_pressure = 0.43 MPa"
+    assert rows[1]["settings"] == "inlet_total_pressure = 0.6 MPa"
 
 
 def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_path, capsys):
