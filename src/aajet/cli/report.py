@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -61,10 +62,12 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     for row in result["rows"]:
         dev = row["exit_deviation_from_theory"]
-        print(
-            f"{row['run']}: exit centreline {row['exit_centerline_velocity_m_per_s']:.2f} m/s, "
-            f"theory {row['exit_theory_velocity_m_per_s']:.2f} m/s ({100 * dev:+.2f} %)"
-        )
+        theory = f"theory {row['exit_theory_velocity_m_per_s']:.2f} m/s"
+        if math.isfinite(dev):
+            u_c = row["exit_centerline_velocity_m_per_s"]
+            print(f"{row['run']}: exit centreline {u_c:.2f} m/s, {theory} ({100 * dev:+.2f} %)")
+        else:
+            print(f"{row['run']}: no centreline crossings of the exit plane; {theory}")
     if result["closest_at_exit"]:
         print(f"closest to the theory at the exit: {result['closest_at_exit']}")
     print(f"written to {out} (comparison.md)")

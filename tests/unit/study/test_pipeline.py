@@ -58,6 +58,12 @@ def test_run_writes_every_output(tmp_path, capsys):
     again = json.loads((tmp_path / "again" / "statistics" / "summary.json").read_text())
     assert again["gas_steady_state"]["from_cache"] is True
     assert again["air_mass_flow_rate"] == summary["air_mass_flow_rate"]
+    # the two run folders are what `aajet report` reads (no crossings yet: u_c is NaN, "–")
+    capsys.readouterr()
+    assert main(["report", str(out), str(tmp_path / "again"), "--out", str(tmp_path / "c")]) == 0
+    assert (tmp_path / "c" / "figures" / "centreline_comparison.png").stat().st_size > 0
+    assert "[2] again" in (tmp_path / "c" / "comparison.md").read_text()
+    assert "again: no centreline crossings of the exit plane" in capsys.readouterr().out
 
 
 def test_checkpoints_on_a_wall_clock_schedule(tmp_path):
