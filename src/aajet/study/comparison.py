@@ -139,10 +139,16 @@ def _number(value: Any) -> float:
 
 
 def comparison_rows(
-    runs: Sequence[RunRecord], theories: Sequence[CentrelineVelocity]
+    runs: Sequence[RunRecord],
+    theories: Sequence[CentrelineVelocity],
+    keys: Sequence[str] | None = None,
 ) -> list[dict[str, Any]]:
-    """One row per run: centreline velocities at both planes, theory and deviation (SI)."""
-    keys = differing_settings([r.case for r in runs])
+    """One row per run: centreline velocities at both planes, theory and deviation (SI).
+
+    ``keys``: the settings that tell the runs apart (default :func:`differing_settings`).
+    """
+    if keys is None:
+        keys = differing_settings([r.case for r in runs])
     rows = []
     for run, theory in zip(runs, theories, strict=True):
         row: dict[str, Any] = {
@@ -200,7 +206,20 @@ def _velocity(value: float, sem: float) -> str:
     return f"{value:.2f} ± {sem:.2f}" if math.isfinite(sem) else f"{value:.2f}"
 
 
-def _markdown(rows: list[dict[str, Any]], runs: Sequence[RunRecord], figure: str | None) -> str:
+def closest_at_exit(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
+    """The row with the smallest |δ| at the exit, or None with fewer than two comparable rows."""
+    ranked = [r for r in rows if math.isfinite(r["exit_deviation_from_theory"])]
+    if len(ranked) < 2:
+        return None
+    return min(ranked, key=lambda r: abs(r["exit_deviation_from_theory"]))
+
+
+def _markdown(
+    rows: list[dict[str, Any]],
+    runs: Sequence[RunRecord],
+    figure: str | None,
+    best: dict[str, Any] | None,
+) -> str:
     header = ["run", "settings that differ", "coupling", "plane", "crossings (centreline)",
               "u_c simulated [m/s]", "u_c 1-D theory [m/s]", "deviation",
               "mean u_z [m/s]"]  # fmt: skip
@@ -228,9 +247,7 @@ def _markdown(rows: list[dict[str, Any]], runs: Sequence[RunRecord], figure: str
         markdown_table(header, table),
         "",
     ]
-    ranked = [r for r in rows if math.isfinite(r["exit_deviation_from_theory"])]
-    if len(ranked) > 1:
-        best = min(ranked, key=lambda r: abs(r["exit_deviation_from_theory"]))
+    if best is not None:
         lines += [
             f"Closest to the theory at the nozzle exit: **{best['run']}** ({best['coupling']}, "
             f"{_pct(best['exit_deviation_from_theory'])}).",
@@ -245,7 +262,7 @@ def _markdown(rows: list[dict[str, Any]], runs: Sequence[RunRecord], figure: str
 
 
 def _legend_labels(
-    runs: Sequence[RunRecord], group: Sequence[int], n_theories: int
+    runs: Sequence[RunRecord], keys: Sequence[str], group: Sequence[int], n_theories: int
 ) -> tuple[list[str], list[str]]:
     """Short legend texts of the runs and of the theories.
 
@@ -256,14 +273,13 @@ def _legend_labels(
     if len(set(couplings)) == len(couplings):
         run_labels = couplings
     else:
-        keys = differing_settings([r.case for r in runs])
         run_labels = [f"[{i + 1}] " + (settings_text(r.case, keys) or r.path.name)
                       for i, r in enumerate(runs)]  # fmt: skip
     if n_theories == 1:
         return run_labels, ["1-D theory"]
     first = [runs[group.index(k)].case for k in range(n_theories)]
-    keys = differing_settings(first)
-    return run_labels, [f"1-D theory: {settings_text(c, keys)}" for c in first]
+    theory_keys = differing_settings(first)
+    return run_labels, [f"1-D theory: {settings_text(c, theory_keys)}" for c in first]
 
 
 def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, Any]:
@@ -280,11 +296,12 @@ def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, An
     out = Path(out)
     solutions, group = _theory_groups(runs)
     theories = [solutions[g] for g in group]
-    rows = comparison_rows(runs, theories)
+    keys = differing_settings([r.case for r in runs])
+    rows = comparison_rows(runs, theories, keys)
     files = []
     figure: str | None = FIGURE
     try:
-        labels = _legend_labels(runs, group, len(solutions))
+        labels = _legend_labels(runs, keys, group, len(solutions))
         fig = centreline_comparison_figure(
             [(label, r.axial) for label, r in zip(labels[0], runs, strict=True)],
             list(zip(labels[1], solutions, strict=True)),
@@ -296,16 +313,11 @@ def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, An
         figure = None
     columns = {key: np.asarray([row[key] for row in rows]) for key in rows[0]}
     files.append(write_csv(out / "comparison.csv", columns))
-    ranked = [r for r in rows if math.isfinite(r["exit_deviation_from_theory"])]
-    closest = (
-        min(ranked, key=lambda r: abs(r["exit_deviation_from_theory"]))["run"]
-        if len(ranked) > 1
-        else None
-    )
-    document = {"rows": rows, "closest_at_exit": closest}
-    files.append(write_json(out / "comparison.json", document))
+    best = closest_at_exit(rows)
+    closest = None if best is None else best["run"]
+    files.append(write_json(out / "comparison.json", {"rows": rows, "closest_at_exit": closest}))
     md = out / "comparison.md"
-    atomic_write_text(md, _markdown(rows, runs, figure))
+    atomic_write_text(md, _markdown(rows, runs, figure, best))
     files.append(md)
     logger.info("comparison of %d runs written to %s", len(runs), out)
     return {"rows": rows, "files": [str(f) for f in files], "closest_at_exit": closest}
