@@ -64,6 +64,14 @@ class RunnerContractError(RuntimeError):
     """The runner returned without doing what the contract asks (no summary.json, not a dict)."""
 
 
+def _split_runner_path(path: str) -> tuple[str, str]:
+    """``"package.module:function"`` or ``"package.module.function"`` → (module, function)."""
+    module_name, sep, attr = path.partition(":")
+    if not sep:
+        module_name, _, attr = path.rpartition(".")
+    return module_name, attr
+
+
 def resolve_runner(path: str) -> Runner:
     """Import the runner named by ``"package.module:function"`` or ``"package.module.function"``.
 
@@ -73,9 +81,7 @@ def resolve_runner(path: str) -> Runner:
     ImportError, AttributeError : the module or the function does not exist.
     TypeError : the object named is not callable.
     """
-    module_name, sep, attr = path.partition(":")
-    if not sep:
-        module_name, _, attr = path.rpartition(".")
+    module_name, attr = _split_runner_path(path)
     if not module_name or not attr:
         raise ValueError(f"runner {path!r}: expected 'package.module:function'")
     obj: Any = importlib.import_module(module_name)
@@ -91,9 +97,7 @@ GasProbe = Callable[[Case, Path], bool]
 
 def resolve_gas_probe(path: str) -> GasProbe | None:
     """The ``gas_ready`` function of the runner's module (see the contract), or None."""
-    module_name, sep, _ = path.partition(":")
-    if not sep:
-        module_name = path.rpartition(".")[0]
+    module_name, _ = _split_runner_path(path)
     try:
         probe = getattr(importlib.import_module(module_name), "gas_ready", None)
     except ImportError:

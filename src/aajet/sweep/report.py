@@ -82,10 +82,10 @@ def _theory_comparison(spec: SweepSpec, outcomes: Mapping[str, CaseOutcome]) -> 
     runs = []
     for sc in spec.cases:
         outcome = outcomes.get(sc.name, CaseOutcome(sc.name))
-        if outcome.status != "finished" or outcome.summary_path is None:
+        if outcome.status != "finished":
             continue
         try:
-            runs.append(read_run(Path(outcome.summary_path).parent.parent))
+            runs.append(read_run(sc.out_dir))
         except (OSError, ValueError) as error:
             logger.info("case %s left out of the theory comparison: %s", sc.name, error)
     if not runs:
