@@ -31,13 +31,17 @@ Energy and momentum returned to the gas: the mean particle velocity over the ste
 a force held over velocity-Verlet sub-steps). With ``added_mass_reaction`` the force returned
 is F − C_A ρ_g V_p Δu_p/Δt: with Guo's effective mass (paper Eq. 3) the particle gains only
 (m/m_eff) F Δt of momentum, the rest is the added-mass reaction on the gas. With model A the
-pressure-gradient force −V_p∇p is not returned (the gas carries −ε∇p instead, Zhou et al.
-2010, J. Fluid Mech. 661:482).
+pressure-gradient force −V_p∇p is not returned as momentum (the gas carries −ε∇p instead,
+Zhou et al. 2010, J. Fluid Mech. 661:482), but its work is: the energy source is the work of
+the whole fluid force. A particle that leaves through an outlet during the step returns only
+the impulse and work it received before it left (:meth:`CoupledModel._reaction`).
 
 Void fraction: the particles present at the first step are the initial condition
 (:meth:`CoupledModel.initialise` sets ε keeping ρ, u, p); afterwards the gas keeps its mass
-(``keep="conserved"``, so particles moving in compress the gas) and receives ∂ε/∂t lagged by
-one step, (ε(x_n) − ε(x_{n−1}))/Δt.
+(``keep="conserved"``, so particles moving in compress the gas), and the compression work
+comes with the pressure work −∇·(p s) on the solid volume flux density
+s_j = Σ_i w_ij V_p,i ū_p,i / ΔV_j (``GasModel.solid_flux``), which in flux form conserves
+gas + particle energy exactly.
 
 Time step: Δt = n_sub Δt_DEM with n_sub = min(coupling_interval, ⌊Δt_CFL/Δt_DEM⌋), re-chosen
 every step; if Δt_CFL < Δt_DEM the gas takes n_gas = ⌈Δt_DEM/Δt_CFL⌉ steps per coupled step.
@@ -66,7 +70,7 @@ from typing import Any
 
 import numpy as np
 
-from aajet.coupling.deposit import drag_work_source, momentum_source
+from aajet.coupling.deposit import deposit, drag_work_source, momentum_source
 from aajet.coupling.dispersion import RandomWalkState, random_walk_step
 from aajet.coupling.drag import drag_forces
 from aajet.coupling.forces import magnus_lift, pressure_gradient_force, saffman_mei_lift
@@ -269,17 +273,18 @@ class CoupledModel:
         f[:, 3] = g.density
         f[:, 4] = g.viscosity
         c = 5
+        rotation = p.lift != "none" or p.magnus
+        # gradients of the current gas state (not those of the last Runge–Kutta stage)
+        grads = g.primitive_gradients() if (p.model_a or rotation) else None
         if p.model_a:
-            f[:, c : c + 3] = g.pressure_gradient
+            f[:, c : c + 3] = grads[:, 4, :]
             c += 3
         if p.turbulent_dispersion:
             f[:, c] = g.k
             f[:, c + 1] = g.epsilon
             c += 2
-        if p.lift != "none" or p.magnus:
-            grad = getattr(g, "velocity_gradient", None)
-            if grad is None:  # the gas keeps ∂u_a/∂x_b in its gradient work array
-                grad = g._grad[:, 1:4, :]
+        if rotation:
+            grad = grads[:, 1:4, :]  # ∂u_a/∂x_b
             f[:, c] = grad[:, 2, 1] - grad[:, 1, 2]  # ω = ∇ × u
             f[:, c + 1] = grad[:, 0, 2] - grad[:, 2, 0]
             f[:, c + 2] = grad[:, 1, 0] - grad[:, 0, 1]
@@ -306,7 +311,7 @@ class CoupledModel:
         d = s.diameter[: s.n]
         *_, eps_cell = self._geometry(s.position[: s.n], d, np.pi / 6.0 * d**3)
         if self.params.void_fraction_feedback:
-            self.gas.set_void_fraction(eps_cell, rate=np.zeros(self.n_cells), keep="primitive")
+            self.gas.set_void_fraction(eps_cell, keep="primitive")
         self._void_previous = eps_cell
 
     def _fluid_forces(self, loc, stencil, eps_p, ids, vel, diameter, v_p, dt):
@@ -384,30 +389,29 @@ class CoupledModel:
 
         # particles
         self.particles.set_coupling(force=applied, gas_density=rho)
+        t_start, n_removed_before = self.particles.time, len(self.particles.removed)
         self.particles.advance(dt)
 
         # return momentum and energy to the gas with the same weights
-        s = self.particles.state
-        new_index = s.index_of(ids)
-        alive = new_index >= 0
-        u_mean = vel.copy()
-        du = np.zeros((n, 3))
-        u_mean[alive] = (s.position[new_index[alive]] - pos[alive]) / dt  # ū_p = Δx_p/Δt
-        du[alive] = s.velocity[new_index[alive]] - vel[alive]
-        reaction = applied - f_pressure
-        if p.added_mass_reaction and self.particles.added_mass > 0.0:
-            reaction -= (self.particles.added_mass * rho * v_p / dt)[:, None] * du
+        new_index, alive, fraction, reaction, u_mean = self._reaction(
+            ids, pos, vel, applied, rho, v_p, dt, t_start, n_removed_before
+        )
+        # model A: the gas carries −ε∇p itself, so −V_p∇p is not returned as momentum; its
+        # work on the particles is (the energy of the whole fluid force is exchanged)
         gas.momentum_source[:] = -momentum_source(
-            offsets, cells, weights, reaction, self.cell_volumes
+            offsets, cells, weights, reaction - fraction[:, None] * f_pressure, self.cell_volumes
         )
         gas.energy_source[:] = -drag_work_source(
             offsets, cells, weights, reaction, u_mean, self.cell_volumes
         )
         if p.void_fraction_feedback:
-            prev = self._void_previous  # set by initialise()
-            rate = (eps_cell - prev) / max(self._dt_previous, dt)  # ∂ε/∂t, lagged one step
-            gas.set_void_fraction(eps_cell, rate=rate, keep="conserved")  # gas mass kept
-            self._void_previous = eps_cell
+            # s_j = (1 − ε) ū_p = Σ_i w_ij V_p,i ū_p,i / ΔV_j over the step: pressure work
+            # −∇·(p s) (a particle that left counts for the part of the step it was in)
+            gas.solid_flux[:] = deposit(
+                offsets, cells, weights, (fraction * v_p)[:, None] * u_mean, self.cell_volumes
+            )
+            gas.set_void_fraction(eps_cell, keep="conserved")  # gas mass kept
+        self._void_previous = eps_cell
         if p.pseudo_steady:
             gas.pseudo_steady_step(dt, self.gas_substeps)
         else:
@@ -420,6 +424,45 @@ class CoupledModel:
         self.n_steps += 1
         self._store_diagnostics(new_index, alive, applied, u_g, eps_p)
         return dt
+
+    def _reaction(self, ids, pos, vel, force, rho, v_p, dt, t_start, n_removed_before):
+        """What each particle of the step gave the gas: (index now, alive, fraction of the
+        step it felt the force, reaction [N] as a mean over the step, ū_p [m/s]) with
+        ``force`` the fluid force held over the step.
+
+        A particle still present felt ``force`` for the whole step: reaction F, ū_p = Δx_p/Δt.
+        One removed at an outlet in its k-th DEM sub-step had received (k − ½) Δt_DEM of the
+        impulse (velocity Verlet: k − 1 full kicks and the half kick before the drift that
+        took it out), so the reaction is F (k − ½)/n_sub, and ū_p = (x_out − x_0)/(fraction Δt),
+        x_out the recorded crossing point, makes the work returned F·(x_out − x_0). With Guo's
+        added mass the reaction is reduced by C_A ρ_g V_p Δu_p/Δt, Δu_p up to the removal.
+        """
+        dem, s = self.particles, self.particles.state
+        new_index = s.index_of(ids)
+        alive = new_index >= 0
+        dt_dem = dem.dt
+        u_mean = vel.copy()
+        u_end = vel.copy()
+        fraction = np.ones(ids.size)
+        u_mean[alive] = (s.position[new_index[alive]] - pos[alive]) / dt  # ū_p = Δx_p/Δt
+        u_end[alive] = s.velocity[new_index[alive]]
+        gone = np.flatnonzero(~alive)
+        if gone.size:
+            rec = dem.removed
+            rec_ids = rec.column("id")[n_removed_before:]
+            idx, found = _carry_over(rec_ids, ids[gone])
+            gone, idx = gone[found], idx[found] + n_removed_before
+            x = (rec.column("time")[idx] - t_start) / dt_dem  # = k − 1 + crossing fraction
+            k = np.clip(np.floor(x - 1e-9) + 1.0, 1.0, dt / dt_dem)
+            fraction[gone] = (k - 0.5) * dt_dem / dt
+            # ū_p = (x_out − x_0)/(fraction Δt), so that reaction·ū_p Δt = F·(x_out − x_0)
+            u_mean[gone] = (rec.column("position")[idx] - pos[gone]) / (fraction[gone, None] * dt)
+            u_end[gone] = rec.column("velocity")[idx]
+        reaction = force * fraction[:, None]
+        if self.params.added_mass_reaction and dem.added_mass > 0.0:
+            du = u_end - vel
+            reaction -= (dem.added_mass * rho * v_p / dt)[:, None] * du  # C_A ρ_g V_p Δu/Δt
+        return new_index, alive, fraction, reaction, u_mean
 
     def _dispersion_velocity(self, ids, k, eps, slip, m_eff, beta, dt) -> np.ndarray:
         """u′ of the discrete random walk, with its state carried over by particle id."""

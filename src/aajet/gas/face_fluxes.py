@@ -16,6 +16,14 @@ F_f = ε_f A_f (F_conv − F_visc), the flux of every conserved variable out of 
   of the two cells' gradients; its normal component is ∂φ/∂n = (φ_N − φ_P)/(d·n) + ∇̄φ·t with
   t = n − d/(d·n). ∇T per cell is (∇p − R T ∇ρ)/(ρ R). Walls are adiabatic and use
   μ + μ_t,w (wall function) at the face.
+* Pressure work of the particle phase (``particle_work``): the energy flux gains
+  A_f p_f s_f·n with s = (1 − ε) u_p the solid volume flux density of the cells, p_f and s_f
+  the means of the two cells (the owner's s and the face pressure on open boundaries, zero on
+  walls, which particles do not cross). Summed over a cell this is −∇·(p s) V in the energy
+  equation, which with the particle continuity ∂(1 − ε)/∂t + ∇·s = 0 equals
+  −p ∂ε/∂t − s·∇p: the compression work of the volume the particles take up and the work of
+  the pressure gradient on them. In flux form it cancels between cells, so gas + particle
+  energy is conserved to round-off in a closed box (:mod:`aajet.gas.update`).
 """
 
 from __future__ import annotations
@@ -127,6 +135,8 @@ def face_fluxes(
     sigma_k: float,
     sigma_eps: float,
     mach_inf: float,
+    solid_flux: np.ndarray,
+    particle_work: bool,
     flux_out: np.ndarray,
 ) -> None:
     """Fill ``flux_out`` (n_faces, n_var) with ε_f A_f (F_conv − F_visc) (module docstring)."""
@@ -255,6 +265,19 @@ def face_fluxes(
         flux_out[f, 2] = scale * f2
         flux_out[f, 3] = scale * f3
         flux_out[f, 4] = scale * f4
+        if particle_work and not is_wall:
+            # A_f p_f s_f·n: pressure work of the particle phase, −∇·(p s) after the gather
+            if internal:
+                p_f = 0.5 * (w[o, 4] + w[nb_, 4])
+                s_n = 0.5 * (
+                    (solid_flux[o, 0] + solid_flux[nb_, 0]) * nx
+                    + (solid_flux[o, 1] + solid_flux[nb_, 1]) * ny
+                    + (solid_flux[o, 2] + solid_flux[nb_, 2]) * nz
+                )
+            else:
+                p_f = w_face[b, 4]
+                s_n = solid_flux[o, 0] * nx + solid_flux[o, 1] * ny + solid_flux[o, 2] * nz
+            flux_out[f, 4] += area[f] * p_f * s_n
         if turb:
             flux_out[f, 5] = scale * fk
             flux_out[f, 6] = scale * fe

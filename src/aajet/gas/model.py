@@ -6,8 +6,10 @@ viscosity and wall functions → face fluxes → gather + stage update → primi
 works on arrays preallocated here, so the time loop allocates nothing.
 
 Coupling hooks: :attr:`void_fraction` (ε, set with :meth:`set_void_fraction`),
-:attr:`momentum_source` [N/m³] and :attr:`energy_source` [W/m³] are plain arrays the coupling
-writes between steps; the primitive fields are read-only views.
+:attr:`momentum_source` [N/m³], :attr:`energy_source` [W/m³] and :attr:`solid_flux`
+[m/s] (the particles' solid volume flux density (1 − ε) u_p, used by the model-B pressure
+work) are plain arrays the coupling writes between steps; the primitive fields are read-only
+views.
 """
 
 from __future__ import annotations
@@ -95,11 +97,10 @@ class GasModel:
         # coupling inputs
         self._void = np.ones(n)
         self._void_gradient = np.zeros((n, 3))
-        self._void_rate = np.zeros(n)
         self._void_active = False
-        self._void_time = 0.0
         self.momentum_source = np.zeros((n, 3))
         self.energy_source = np.zeros(n)
+        self.solid_flux = np.zeros((n, 3))
         # boundary conditions
         self._setup_boundaries()
         self.time = 0.0
@@ -171,9 +172,9 @@ class GasModel:
         return {
             "q": self.q.copy(),
             "void_fraction": self._void.copy(),
-            "void_fraction_rate": self._void_rate.copy(),
             "momentum_source": self.momentum_source.copy(),
             "energy_source": self.energy_source.copy(),
+            "solid_flux": self.solid_flux.copy(),
             "time": self.time,
             "iteration": self.iteration,
         }
@@ -185,26 +186,24 @@ class GasModel:
             raise ValueError(f"state q has shape {q.shape}, expected {self.q.shape}")
         self.q[:] = q
         if "void_fraction" in state:
-            rate = state.get("void_fraction_rate")
-            self._set_void(np.asarray(state["void_fraction"], dtype=np.float64), rate)
-        for key in ("momentum_source", "energy_source"):
+            self._set_void(np.asarray(state["void_fraction"], dtype=np.float64))
+        for key in ("momentum_source", "energy_source", "solid_flux"):
             if key in state:
                 getattr(self, key)[:] = state[key]
         self.time = float(state.get("time", 0.0))
         self.iteration = int(state.get("iteration", 0))
         self._update_primitives()
 
-    def set_void_fraction(
-        self, void: np.ndarray, rate: np.ndarray | None = None, keep: str = "conserved"
-    ) -> None:
+    def set_void_fraction(self, void: np.ndarray, keep: str = "conserved") -> None:
         """Set the gas volume fraction ε per cell (between steps).
+
+        The compression work of a changing ε is not taken from ∂ε/∂t here: it is part of the
+        pressure work −∇·(p (1 − ε) u_p) on the particles' volume flux :attr:`solid_flux`
+        (:mod:`aajet.gas.face_fluxes`), which the coupling sets with ε.
 
         Parameters
         ----------
         void : (n_cells,) float in (0, 1]
-        rate : (n_cells,) float, optional
-            ∂ε/∂t [1/s] for the −p ∂ε/∂t work term; by default the change since the previous
-            call divided by the elapsed simulated time (0 on the first call).
         keep : {"conserved", "primitive"}
             ``conserved`` (coupled runs) keeps the gas mass, momentum and energy per cell, so
             ρ = q₀/ε rises where particles take up volume; ``primitive`` keeps ρ, u, p
@@ -215,20 +214,15 @@ class GasModel:
             raise ValueError("void fraction must have one value in (0, 1] per cell")
         if keep not in ("conserved", "primitive"):
             raise ValueError(f"keep = {keep!r}; allowed: conserved, primitive")
-        if rate is None:
-            elapsed = self.time - self._void_time
-            rate = (void - self._void) / elapsed if elapsed > 0.0 else 0.0
-        self._set_void(void, rate)
+        self._set_void(void)
         if keep == "primitive":
             primitive_to_conserved(self._w, self._void, self.params.gamma, self.q)
         self._update_primitives()
 
-    def _set_void(self, void: np.ndarray, rate: np.ndarray | float | None) -> None:
+    def _set_void(self, void: np.ndarray) -> None:
         st = self.stencil
         self._void[:] = void
-        self._void_rate[:] = 0.0 if rate is None else rate
-        self._void_time = self.time
-        self._void_active = bool(np.any(void != 1.0)) or bool(np.any(self._void_rate != 0.0))
+        self._void_active = bool(np.any(void != 1.0))
         # ∇ε = (1/V) Σ_f s_cf ε_f S_f, ε_f the mean of the two cells (the cell's on the boundary)
         ni = st.n_internal
         eps_f = np.concatenate(
@@ -290,7 +284,8 @@ class GasModel:
             st.normal, st.area, st.r_owner, st.r_neighbour, st.inv_dn, st.t_vec,
             self._grad_t, self._flux_id, self._second_order, p.viscous, p.gamma,
             p.gas_constant, p.cp, p.prandtl, p.turbulent_prandtl, k_epsilon.SIGMA_K,
-            k_epsilon.SIGMA_EPS, p.ausm_mach_cutoff, self._flux,
+            k_epsilon.SIGMA_EPS, p.ausm_mach_cutoff, self.solid_flux, self._void_active,
+            self._flux,
         )  # fmt: skip
 
     def _stage(self, a0: float, a1: float, b: float) -> None:
@@ -300,7 +295,7 @@ class GasModel:
         stage_update(
             self.q, self._q0, self._flux, st.cf_offsets, st.cf_faces, st.cf_sign, st.volume,
             self._dt, a0, a1, b, self._w, self._grad, self._mu_t, self._void,
-            self._void_gradient, self._void_rate, self.momentum_source, self.energy_source,
+            self._void_gradient, self.momentum_source, self.energy_source,
             self._model_a, self._void_active, self._production_wall, self._wall_eps_coef,
             p.k_floor, p.epsilon_floor, self._rhs, self._thermo, self._temperature, self._mu,
             self._n_floored,
@@ -432,11 +427,16 @@ class GasModel:
         a = np.sqrt(self.params.gamma * self._w[:, 4] / self._w[:, 0])
         return np.linalg.norm(self._w[:, 1:4], axis=1) / a
 
+    def primitive_gradients(self) -> np.ndarray:
+        """Least-squares cell gradients of the primitives (n, n_var, 3) of the current state,
+        recomputed now (read-only view): ∇ρ, ∇u_x, ∇u_y, ∇u_z, ∇p[, ∇k, ∇ε] per cell, SI."""
+        self._gradients()
+        return self._view(self._grad)
+
     @property
     def pressure_gradient(self) -> np.ndarray:
         """Least-squares cell gradient ∇p (n, 3) [Pa/m] of the current state (recomputed)."""
-        self._gradients()
-        return self._view(self._grad[:, 4, :])
+        return self.primitive_gradients()[:, 4, :]
 
     @property
     def y_plus(self) -> np.ndarray:

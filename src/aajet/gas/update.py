@@ -5,9 +5,15 @@ owns f. Sources S_c:
 
 * the coupling's momentum source [N/m³] and energy source [W/m³];
 * the pressure term with a non-uniform gas fraction ε (the flux carries ∇·(ε p I)):
-  model A (−ε∇p): + p ∇ε in momentum, −p ∂ε/∂t in energy;
-  model B (−∇p):  + p ∇ε − (1 − ε)∇p in momentum, −p ∂ε/∂t − (1 − ε) u·∇p in energy,
-  with ∇ε = (1/V) Σ_f s_cf ε_f S_f (so a uniform p exerts no force) and ∇p the cell gradient;
+  model A (−ε∇p): + p ∇ε in momentum; model B (−∇p): + p ∇ε − (1 − ε)∇p in momentum,
+  with ∇ε = (1/V) Σ_f s_cf ε_f S_f (so a uniform p exerts no force) and ∇p the cell gradient.
+  The energy equation's pressure work of the particle phase, −p ∂ε/∂t − (1 − ε) u_p·∇p
+  = −∇·(p (1 − ε) u_p), is a face flux (:mod:`aajet.gas.face_fluxes`, ``particle_work``),
+  and the coupling returns the work of the whole fluid force on the particles (model A: the
+  drag and −V_p∇p; model B: F_B, which contains the −V_p∇p part), so gas + particle energy is
+  conserved by construction. (The −(1 − ε)∇p work is on the particles' volume flux, not on
+  the gas velocity: with u in place of u_p the total energy would change by
+  ∫(1 − ε)(u_p − u)·∇p dV.)
 * k–ε sources (:func:`aajet.gas.turbulence.k_epsilon.sources`), destruction implicit.
 
 Stage update (Shu & Osher, J. Comput. Phys. 77 (1988) 439, form of Gottlieb, Shu & Tadmor,
@@ -43,7 +49,6 @@ def stage_update(
     mu_t: np.ndarray,
     void: np.ndarray,
     void_gradient: np.ndarray,
-    void_rate: np.ndarray,
     momentum_source: np.ndarray,
     energy_source: np.ndarray,
     model_a: bool,
@@ -91,19 +96,16 @@ def stage_update(
         r4 = r4 * inv_v + energy_source[c]
         if void_active:
             p = w[c, 4]
-            # + p ∇ε and − p ∂ε/∂t
+            # + p ∇ε
             r1 += p * void_gradient[c, 0]
             r2 += p * void_gradient[c, 1]
             r3 += p * void_gradient[c, 2]
-            r4 -= p * void_rate[c]
             if not model_a:
-                # model B: − (1 − ε) ∇p and its work − (1 − ε) u·∇p
+                # model B: − (1 − ε) ∇p
                 solid = 1.0 - void[c]
-                gpx, gpy, gpz = grad[c, 4, 0], grad[c, 4, 1], grad[c, 4, 2]
-                r1 -= solid * gpx
-                r2 -= solid * gpy
-                r3 -= solid * gpz
-                r4 -= solid * (w[c, 1] * gpx + w[c, 2] * gpy + w[c, 3] * gpz)
+                r1 -= solid * grad[c, 4, 0]
+                r2 -= solid * grad[c, 4, 1]
+                r3 -= solid * grad[c, 4, 2]
         h = b * dt[c]
         q[c, 0] = a0 * q0[c, 0] + a1 * q[c, 0] + h * r0
         q[c, 1] = a0 * q0[c, 1] + a1 * q[c, 1] + h * r1

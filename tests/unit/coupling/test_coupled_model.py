@@ -275,3 +275,38 @@ def test_shear_lift_pushes_a_lagging_particle_towards_the_faster_gas(mesh, magnu
         expected += magnus_lift(u_rel[None, :], vorticity, np.zeros((1, 3)), rho, mu, d)[0]
     assert force[1] > 0.0
     assert force[1] == pytest.approx(expected[1], rel=0.02)
+
+
+def test_particle_leaving_mid_step_returns_only_the_impulse_it_received():
+    # a particle leaving through an outlet in its k-th of n_sub DEM sub-steps received
+    # (k − ½) Δt_DEM of the force (velocity Verlet); the gas gets that impulse, not F Δt,
+    # and the work F·(x_out − x_0) of the force up to the recorded crossing point
+    sides = {"x_max": ("outlet", "outlet")}
+    box = box_mesh([0.0, 0.0, 0.0], [12 * DX, 8 * DX, 8 * DX], (12, 8, 8), sides=sides)
+    gas = GasModel(box, GasParams(turbulence="laminar", viscous=False))
+    pp = ParticleParams(diameter=D, gravity=(0.0, 0.0, 0.0), time_step=2e-9, mass_flow_rate=0.0,
+                        added_mass_coefficient=0.0, density=3950.0)  # fmt: skip
+    dem = ParticleModel(pp, walls=walls_from_mesh(box), check_time_step=False)
+    x0 = np.array([[12 * DX - 0.55e-6, 4 * DX, 4 * DX], [6 * DX, 4 * DX, 4 * DX]])
+    v0 = np.array([[100.0, 3.0, 0.0], [5.0, 0.0, 0.0]])
+    dem.insert_particles(x0, velocity=v0)
+    model = CoupledModel(box, gas, dem, CouplingParams(gas_time_step=20e-9))
+    assert model.n_sub == 10
+    dt = model.step()
+    assert dem.n == 1 and len(dem.removed) == 1
+    vol = np.abs(box.cell_volumes)
+    impulse_gas = gas.momentum_source.T @ vol * dt
+    m = dem.state.mass[0]
+    stayed = m * (dem.state.velocity[0] - v0[1])  # the particle that stayed: F Δt
+    rec = dem.removed.to_dict()
+    left = m * (rec["velocity"][0] - v0[0])  # = F (k − ½) Δt_DEM
+    k = int(np.floor((rec["time"][0] - 0.0) / 2e-9)) + 1
+    assert 1 < k < model.n_sub  # it left in mid-step
+    np.testing.assert_allclose(impulse_gas, -(stayed + left), rtol=1e-10,
+                               atol=1e-12 * np.abs(stayed + left).max())  # fmt: skip
+    force_left = left / ((k - 0.5) * 2e-9)
+    work_left = float(force_left @ (rec["position"][0] - x0[0]))
+    work_stayed = float(stayed / dt @ (dem.state.position[0] - x0[1]))
+    assert float(gas.energy_source @ vol) * dt == pytest.approx(
+        -(work_left + work_stayed), rel=1e-10
+    )

@@ -42,7 +42,7 @@ def test_uniform_pressure_with_nonuniform_void_fraction_stays_at_rest(model):
     m = _box(pressure_term=model, turbulence="laminar")
     x = m.stencil.cell_centre / L
     void = 0.8 + 0.15 * np.sin(3 * x[:, 0]) * np.cos(2 * x[:, 1])
-    m.set_void_fraction(void, rate=0.0, keep="primitive")
+    m.set_void_fraction(void, keep="primitive")
     for _ in range(20):
         m.step()
     assert np.abs(m.velocity).max() < 1e-9
@@ -91,7 +91,7 @@ def test_model_b_pressure_gradient_force_with_void_fraction():
         m = _box(n=(8, 6, 6), pressure_term=model, turbulence="laminar", viscous=False)
         x = m.stencil.cell_centre
         void = 0.7 + 0.2 * x[:, 1] / L
-        m.set_void_fraction(void, rate=0.0)
+        m.set_void_fraction(void)
         gp = 2e7  # Pa/m along x
         p = 1e5 + gp * x[:, 0]
         m.set_primitive(np.full(len(p), 1.2), np.zeros((len(p), 3)), p)

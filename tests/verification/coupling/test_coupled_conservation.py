@@ -13,11 +13,14 @@ at rest in a closed 120 × 4 × 4-cell box of inviscid (slip) walls. What is con
   net x-force; the y/z walls exert none in x. So Σ m_p u_p,x + Σ ε ρ u_x V is conserved, the
   y and z components are not (their walls are reached).
 
-With the void fraction fed back to the gas (the default), the gas's ε terms (p∇ε, −p ∂ε/∂t
-and model B's −(1 − ε)∇p) are not part of the exchange and are not discretely conservative:
-x-momentum still holds to ~4e-11 but the energy drifts by ~3e-8 of the total (≈ 14 % of the
-energy exchanged), the p ∂ε/∂t work done by the particles' own compression field. Those
-bounds are regression guards, not conservation claims.
+With the void fraction fed back to the gas (the default), the pressure work of the particle
+phase is the face flux −∇·(p s), s = (1 − ε) ū_p (:mod:`aajet.gas.face_fluxes`), and the energy
+exchanged is the work of the whole fluid force (model A: drag and −V_p∇p), so the energy of
+gas + particles is conserved to round-off in both models; the check fails when the drag-work
+source is removed (the particles' kinetic-energy change then appears as an error of ~2e-7 of
+the total, 10⁵ times the tolerance). x-momentum holds to ~4e-11 in model B; in model A it is
+not conserved discretely (3e-5: the particles' interpolated −V_p∇p and the gas's −ε∇p are
+different discretisations) and is guarded only.
 """
 
 from __future__ import annotations
@@ -108,12 +111,23 @@ def test_closed_box_exchange_conserves_momentum_and_energy():
 
 @pytest.mark.parametrize("pressure_term", ["model_b", "model_a"])
 def test_closed_box_with_void_fraction_feedback(pressure_term):
-    # measured model B: x-momentum 4.2e-11, energy 2.9e-8 (14 % of the exchange), exchange
-    # 1e-13, mass 3.9e-14; model A: x-momentum 3.2e-5 (−V_p∇p on the particles vs the gas's
-    # discrete −ε∇p), energy 1.8e-8, mass 4.0e-14 (its −V_p∇p work is not returned by design)
+    # measured model B: x-momentum 3.9e-11, energy 4.9e-14 of the total (2.3e-7 of the
+    # exchange), exchange 5.5e-15, mass 3.9e-14; model A: x-momentum 3.2e-5, energy 5.0e-14
     r = run(feedback=True, pressure_term=pressure_term)
-    if pressure_term == "model_b":
-        assert r["exchange"] < TOLERANCE, r  # the exchange itself stays exact
+    assert r["exchanged_fraction"] > 0.01
+    assert r["exchange"] < TOLERANCE, r
     assert r["mass"] < 1e-12, r
-    assert r["energy"] < 1e-6, r  # regression guard (see the module docstring)
+    assert r["energy"] < 1e-12, r
     assert r["momentum_x"] < (1e-9 if pressure_term == "model_b" else 1e-3), r
+
+
+@pytest.mark.parametrize("pressure_term", ["model_b", "model_a"])
+def test_energy_check_fails_without_the_drag_work(monkeypatch, pressure_term):
+    import aajet.coupling.model as coupled
+
+    def no_work(offsets, cells, weights, forces, velocities, volumes):
+        return np.zeros(np.asarray(volumes).shape[0])
+
+    monkeypatch.setattr(coupled, "drag_work_source", no_work)
+    r = run(feedback=True, pressure_term=pressure_term)
+    assert r["energy"] > 1e3 * 1e-12, r  # the particles' kinetic energy is then unaccounted
