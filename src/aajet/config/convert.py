@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import logging
 import math
 import re
 from pathlib import Path
@@ -10,7 +11,9 @@ from typing import Any
 
 from aajet.config.errors import ConfigError
 from aajet.config.schema import FieldSpec, Section
-from aajet.config.units import UnitError, parse_quantity
+from aajet.config.units import UnitError, format_quantity, parse_quantity
+
+logger = logging.getLogger(__name__)
 
 
 def type_name(value: object) -> str:
@@ -51,12 +54,59 @@ def suggestion(word: str, candidates: list[str] | tuple[str, ...], prefix: str =
     return f" (did you mean '{prefix}{match}'?)" if match else ""
 
 
-def _quantity(spec: FieldSpec, key: str, raw: Any, shown: Any) -> float:
+def _bare_number(raw: Any) -> float | None:
+    """The value of a number written without a unit (``0.6``, ``"0.6"``), else ``None``."""
+    if isinstance(raw, bool):
+        return None
+    if isinstance(raw, (int, float)):
+        return float(raw)
+    if isinstance(raw, str):
+        try:
+            return float(raw.strip())
+        except ValueError:
+            return None
+    return None
+
+
+def bare_number_rule(spec: FieldSpec) -> str:
+    """The rule for numbers without a unit, in words, for messages and the reference."""
+    si = spec.dimension.si_unit
+    if spec.bare_si:
+        return f"a number without a unit is taken in SI units ({si or 'plain number'})"
+    return (
+        f"a number without a unit would be in SI units ({si}), not in {spec.unit} as shown, "
+        "so the unit must be written (0 needs none)"
+    )
+
+
+def _unitless(spec: FieldSpec, key: str, raw: Any, shown: Any, strict: bool) -> None:
+    """Refuse or echo a dimensional value written without a unit (see ``FieldSpec.bare_si``)."""
+    number = _bare_number(raw)
+    if number is None or not any(spec.dimension.vector) or not strict or number == 0.0:
+        return
+    si = spec.dimension.si_unit
+    if not spec.bare_si:
+        raise ConfigError(
+            f"no unit; bare numbers are SI, so this would be {raw} {si}; "
+            f"write the unit, e.g. \"{raw} {spec.unit}\" or \"{raw} {si}\"",
+            key=key,
+            value=shown,
+            allowed=spec.dimension.allowed(spec.examples, bare_si=False),
+        )
+    if math.isfinite(number):
+        logger.warning("%s = %r has no unit: taken as %s (bare numbers are SI)",
+                       key, raw, format_quantity(number, si))  # fmt: skip
+
+
+def _quantity(spec: FieldSpec, key: str, raw: Any, shown: Any, strict: bool = True) -> float:
+    _unitless(spec, key, raw, shown, strict)
     try:
         value = parse_quantity(raw, spec.dimension)
     except UnitError as exc:
         allowed = (
-            spec.type_text() if spec.kind == "quantity" else spec.dimension.allowed(spec.examples)
+            spec.type_text()
+            if spec.kind == "quantity"
+            else spec.dimension.allowed(spec.examples, spec.bare_si)
         )
         raise ConfigError(exc.reason, key=key, value=shown, allowed=allowed) from None
     if not spec.in_range(value):
@@ -69,7 +119,9 @@ def _quantity(spec: FieldSpec, key: str, raw: Any, shown: Any) -> float:
     return value
 
 
-def convert(spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None) -> Any:
+def convert(
+    spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None, strict: bool = True
+) -> Any:
     """Convert one raw TOML value to the field's value.
 
     Parameters
@@ -78,6 +130,9 @@ def convert(spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None) -
     key : the dotted key path, for messages.
     raw : the value as read from TOML (or from a ``--set`` override).
     base_dir : folder that a relative ``path`` value is taken from (``None``: as given).
+    strict : apply the rule for numbers without a unit (``FieldSpec.bare_si``): refuse them
+        where the display unit is not SI, echo them (a WARNING) where accepted. ``False`` for
+        values that are SI by construction (sections built in Python).
 
     Returns
     -------
@@ -98,7 +153,7 @@ def convert(spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None) -
                 value=raw,
                 allowed=spec.type_text(),
             )
-        return _quantity(spec, key, raw, raw)
+        return _quantity(spec, key, raw, raw, strict)
     if kind == "quantities":
         if not isinstance(raw, list) or len(raw) != spec.length:
             got = f"{len(raw)} values" if isinstance(raw, list) else type_name(raw)
@@ -111,7 +166,7 @@ def convert(spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None) -
         items = []
         for index, item in enumerate(raw):
             try:
-                items.append(_quantity(spec, key, item, raw))
+                items.append(_quantity(spec, key, item, raw, strict))
             except ConfigError as exc:
                 raise ConfigError(
                     f"item {index + 1} ({item!r}): {exc.reason}",
@@ -177,10 +232,32 @@ def convert(spec: FieldSpec, key: str, raw: Any, base_dir: Path | None = None) -
     return raw
 
 
+def key_suggestion(
+    key: str, section: str, keys: tuple[str, ...], elsewhere: dict[str, tuple[str, ...]]
+) -> str:
+    """``" (did you mean 'run.end_time'?)"`` for an unknown key of ``[section]``, or ``""``.
+
+    The same key in another section wins (``particles.end_time`` -> ``run.end_time``), then the
+    closest key of the section itself, then the closest key of any other section.
+    """
+    for other, other_keys in elsewhere.items():
+        if other != section and key in other_keys:
+            return f" (did you mean '{other}.{key}'?)"
+    own = suggestion(key, keys, prefix=f"{section}.")
+    if own:
+        return own
+    dotted = [f"{o}.{k}" for o, ks in elsewhere.items() if o != section for k in ks]
+    match = closest(key, [d.split(".", 1)[1] for d in dotted])
+    if match is None:
+        return ""
+    return f" (did you mean '{next(d for d in dotted if d.endswith('.' + match))}'?)"
+
+
 def convert_table(
     section_type: type[Section],
     table: dict[str, Any],
     base_dirs: dict[str, Path | None] | None = None,
+    elsewhere: dict[str, tuple[str, ...]] | None = None,
 ) -> tuple[dict[str, Any], list[ConfigError]]:
     """Convert every key of one TOML table.
 
@@ -189,6 +266,7 @@ def convert_table(
     section_type : the section dataclass.
     table : the raw table.
     base_dirs : per key, the folder relative paths are taken from.
+    elsewhere : the keys of every section by table name, for "did you mean" across sections.
 
     Returns
     -------
@@ -202,7 +280,7 @@ def convert_table(
     for key, raw in table.items():
         path = f"{name}.{key}"
         if key not in specs:
-            hint = suggestion(key, tuple(specs), prefix=f"{name}.")
+            hint = key_suggestion(key, name, tuple(specs), elsewhere or {})
             errors.append(
                 ConfigError(
                     f"unknown key '{key}' in [{name}]{hint}",
@@ -232,7 +310,7 @@ def check_section(section: Section) -> list[ConfigError]:
             continue
         raw = list(value) if spec.kind == "quantities" and isinstance(value, tuple) else value
         try:
-            convert(spec, f"{section.NAME}.{key}", raw)
+            convert(spec, f"{section.NAME}.{key}", raw, strict=False)
         except ConfigError as exc:
             if exc.value is raw and "must be" in exc.reason:  # range error: show in units
                 exc = ConfigError(

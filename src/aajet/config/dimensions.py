@@ -48,16 +48,19 @@ class Dimension:
         """Return e.g. ``"a pressure (kg m^-1 s^-2)"``."""
         return f"{self.article_name} ({vector_text(self.vector)})"
 
-    def allowed(self, examples: tuple[str, ...] = ()) -> str:
+    def allowed(self, examples: tuple[str, ...] = (), bare_si: bool = True) -> str:
         """Return what a user may write: ``a pressure such as "0.6 MPa" ... or a number in Pa``.
 
         Parameters
         ----------
         examples : overrides :attr:`examples` when given.
+        bare_si : whether a number without a unit (taken in :attr:`si_unit`) is accepted.
         """
         shown = ", ".join(f'"{e}"' for e in (examples or self.examples))
         if not any(self.vector):
             return 'a number such as 0.5 or a percentage such as "5 %"'
+        if not bare_si:
+            return f"{self.article_name} with its unit, such as {shown}"
         return f"{self.article_name} such as {shown} or a number in {self.si_unit}"
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import tomllib
 from collections.abc import Sequence
 from importlib import resources
@@ -20,6 +21,8 @@ from aajet.config.errors import ConfigError
 from aajet.config.sections import SECTION_TYPES
 
 logger = logging.getLogger(__name__)
+
+_ALL_KEYS = {name: tuple(cls.specs()) for name, cls in SECTION_TYPES.items()}
 
 _OVERRIDE_EXAMPLE = 'SECTION.KEY=VALUE, e.g. --set gas.inlet_total_pressure="0.43 MPa"'
 
@@ -46,16 +49,56 @@ def _is_case_name(source: str) -> bool:
     return "/" not in source and os.sep not in source and not source.endswith(".toml")
 
 
+_TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
+
+#: Largest case file read (bytes); a case file is a few kB.
+MAX_CASE_FILE_BYTES = 1_000_000
+
+
+def toml_error_text(path: Path | str, text: str, exc: tomllib.TOMLDecodeError) -> str:
+    """The message of a TOML syntax error with the offending line and a caret under the column.
+
+    Parameters
+    ----------
+    path : the file, for the message.
+    text : its content.
+    exc : the error of :mod:`tomllib` (its message ends in ``(at line L, column C)``).
+    """
+    message = f"{path}: invalid TOML: {exc}"
+    match = _TOML_POSITION.search(str(exc))
+    if match is None:
+        return message
+    line_no, column = int(match.group(1)), int(match.group(2))
+    lines = text.splitlines()
+    if not 1 <= line_no <= len(lines):
+        return message
+    line = lines[line_no - 1]
+    caret = " " * (max(column, 1) - 1) + "^"
+    hint = ""
+    if re.match(r"\s*[A-Za-z0-9_.-]+\s*=\s*[^\s\"'\[{]", line) and not re.match(
+        r"\s*[A-Za-z0-9_.-]+\s*=\s*([-+0-9.eE_]+|true|false|inf|nan)\s*(#.*)?$", line
+    ):
+        hint = ' (strings and quantities with units need quotes: key = "0.6 MPa")'
+    return f"{message}{hint}\n    {line_no:4d} | {line}\n         | {caret}"
+
+
 def _read_toml(path: Path) -> dict[str, Any]:
     try:
-        with path.open("rb") as stream:
-            return tomllib.load(stream)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+        if path.stat().st_size > MAX_CASE_FILE_BYTES:
+            raise ConfigError(
+                f"{path}: {path.stat().st_size:,} bytes, larger than a case file can be "
+                f"(at most {MAX_CASE_FILE_BYTES:,} bytes)"
+            )
+        raw = path.read_bytes()
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ConfigError(f"{path}: not UTF-8 text: {exc}") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot be read: {exc.strerror}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(toml_error_text(path, text, exc)) from None
 
 
 def resolve_source(source: str | Path) -> Path:
@@ -87,6 +130,20 @@ def resolve_source(source: str | Path) -> Path:
         value=str(source),
         allowed="a path to a .toml case file",
     )
+
+
+def _name_after_file(data: dict[str, Any], path: Path) -> None:
+    """Name a case after its file (``my_case.toml`` -> ``my_case``) when ``[case]`` has no name.
+
+    Without it every such file would be named after the schema default and write into that
+    case's results folder.
+    """
+    table = data.get("case")
+    if table is not None and (not isinstance(table, dict) or "name" in table):
+        return
+    stem = re.sub(r"[^A-Za-z0-9_-]", "_", path.stem).lstrip("-") or "case"
+    data.setdefault("case", {})["name"] = stem
+    logger.info("case.name not given: named %r after the file %s", stem, path)
 
 
 def parse_override(text: str) -> tuple[str, str, Any]:
@@ -194,7 +251,7 @@ def case_from_dict(
             )
             continue
         base_dirs = {key: (None if (name, key) in cwd_keys else base_dir) for key in table}
-        values, table_errors = convert_table(section_type, table, base_dirs)
+        values, table_errors = convert_table(section_type, table, base_dirs, _ALL_KEYS)
         if table_errors:
             errors += table_errors
             continue
@@ -235,11 +292,19 @@ def load_case(source: str | Path | None = None, overrides: Sequence[str] = ()) -
     base_dir: Path | None = None
     if source is None:
         source = DEFAULT_CASE
-    if source is not None:
-        path = resolve_source(source)
-        data = _read_toml(path)
-        base_dir = path.parent
-        logger.info("reading case file %s", path)
+    path = resolve_source(source)
+    data = _read_toml(path)
+    base_dir = path.parent
+    logger.info("reading case file %s", path)
+    if not data:
+        raise ConfigError(
+            "the case file is empty (no table, no key); an empty file is not a case",
+            key="CASE",
+            value=str(source),
+            allowed="a case file with at least one table; for the quickstart give no CASE "
+            "(aajet run), or start a file from it: aajet show-config quickstart > case.toml",
+        )
+    _name_after_file(data, path)
     cwd_keys, errors = _apply_overrides(data, overrides)
     try:
         case = case_from_dict(data, base_dir, cwd_keys)

@@ -20,7 +20,9 @@ from aajet.config.units import PREFIXES, UNITS
 
 _INTRO = """\
 A case is a TOML file of the sections below. Every key is optional: a missing key takes the default
-shown, and a file with no keys at all is the built-in quickstart case. Check a file with
+shown (the built-in quickstart is the bundled file `quickstart`, not these defaults); a file
+with no keys at all is refused, and a file without `[case] name` is named after the file. Check
+a file with
 `aajet check case.toml`; see every resolved value with `aajet show-config case.toml`; change single
 values on the command line with `--set SECTION.KEY=VALUE` (repeatable), for example
 `--set gas.inlet_total_pressure="0.43 MPa"` or `--set coupling.support_factor=2.5`.
@@ -30,13 +32,19 @@ reported all at once with the key, the value and what is allowed. Values marked 
 defaults the paper does not give (see `shared/spec/physics.md`)."""
 
 _UNITS_TEXT = """\
-A quantity is a plain number, taken in SI units (m, kg, s, K, Pa, ...), or a string of a number
-and a unit: `"0.6 MPa"`, `"87 psi"`, `"27 um"`, `"27 µm"`, `"3.95 g/cm^3"`, `"2.4 g/min"`,
+A quantity is a string of a number and a unit: `"0.6 MPa"`, `"87 psi"`, `"27 um"`, `"27 µm"`,
+`"3.95 g/cm^3"`, `"2.4 g/min"`,
 `"287.05 J/(kg K)"`, `"9.81 m/s^2"`. Units combine with `*`, `·` or a space, `/`, powers `^` or
 `**` (integer, may be negative) and parentheses; SI prefixes apply where marked. A temperature
 given alone in `degC`/`°C` or `degF` is converted with its offset (`"20 degC"` = 293.15 K).
 Dimensionless numbers also accept a percentage (`"5 %"` = 0.05). A unit of the wrong dimension
-is rejected."""
+is rejected.
+
+Bare numbers (no unit) are SI, and are accepted only where the key's display unit is the SI unit
+(marked "bare number: SI" below: `293.15` K, `1e-8` s, `3950` kg/m^3) or the value is 0; an accepted
+bare number is echoed with its unit when the case is read. Elsewhere the unit must be written:
+`nozzle_diameter = 0.28` would be 0.28 m, and is refused with that explanation. Numbers are bounded:
+at most 200 characters, decimal exponents within ±400, unit exponents within ±12."""
 
 
 def _cell(text: str) -> str:
@@ -51,6 +59,8 @@ def _type_cell(spec: FieldSpec) -> str:
             what = f"list of {spec.length}: {what}"
         if spec.auto:
             what = f'"auto" or {what}'
+        if dimension is not DIMENSIONLESS:
+            what += "; bare number: SI" if spec.bare_si else "; unit required"
         return f"{what}, {spec.range_text()}" if spec.range_text() else what
     if spec.kind == "choice":
         return " | ".join(f"`{c}`" for c in spec.choices)

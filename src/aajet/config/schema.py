@@ -59,6 +59,20 @@ class FieldSpec:
     pattern_text: str = ""
     examples: tuple[str, ...] = ()
 
+    @property
+    def bare_si(self) -> bool:
+        """Whether a number written without a unit is accepted (and taken in SI units).
+
+        True for dimensionless quantities and for those whose display unit is the SI unit of
+        their dimension (``"s"`` for a time step, ``"K"``, ``"kg/m^3"``, ``"m/s"``): a bare
+        number there reads as users write it. Where the display unit differs (``mm``, ``MPa``,
+        ``g/s``, ``ms``), a bare number would silently be metres, pascals or kg/s, so the unit
+        must be written; zero needs none.
+        """
+        if self.kind not in ("quantity", "quantities"):
+            return False
+        return not any(self.dimension.vector) or self.unit == self.dimension.si_unit
+
     def show(self, value: Any) -> Any:
         """Return an SI value as users write it (``"0.28 mm"``, ``["25 um", ...]``, ``1.5``)."""
         if value is None:
@@ -110,9 +124,10 @@ class FieldSpec:
     def type_text(self) -> str:
         """Return what a value of this field looks like, without its range."""
         if self.kind == "quantity":
-            text = self.dimension.allowed(self.examples)
+            text = self.dimension.allowed(self.examples, self.bare_si)
         elif self.kind == "quantities":
-            text = f"a list of {self.length} values, each {self.dimension.allowed(self.examples)}"
+            each = self.dimension.allowed(self.examples, self.bare_si)
+            text = f"a list of {self.length} values, each {each}"
         elif self.kind == "choice":
             text = "one of " + ", ".join(f'"{c}"' for c in self.choices)
         elif self.kind == "int":

@@ -10,7 +10,11 @@ Temperatures written in ``degC``/``°C`` (or ``degF``) on their own are converte
 
 Arithmetic is exact (``fractions.Fraction``), so ``"0.28 mm"`` gives the same float as the literal
 ``0.28e-3`` and :func:`format_quantity` can always find a short string that parses back to the
-identical float.
+identical float. Because exact arithmetic grows with the numbers, the work is bounded before
+it starts: a quantity text has at most :data:`MAX_TEXT_LENGTH` characters, the decimal exponent
+of its number lies within ± :data:`MAX_DECIMAL_EXPONENT` and every unit exponent within
+± :data:`MAX_UNIT_EXPONENT`; anything else is refused at once (``"1e999999999 Pa"``,
+``"1 mPa^1000000000"``) instead of being computed.
 """
 
 from __future__ import annotations
@@ -38,6 +42,15 @@ from aajet.config.dimensions import (
     Vector,
     vector_text,
 )
+
+#: Longest quantity text accepted (characters).
+MAX_TEXT_LENGTH = 200
+
+#: Largest |decimal exponent| of the number of a quantity (floats end near 1e±308).
+MAX_DECIMAL_EXPONENT = 400
+
+#: Largest |exponent| of a unit (``m^3``, ``s^-2``; no physical unit needs more than a few).
+MAX_UNIT_EXPONENT = 12
 
 
 class UnitError(ValueError):
@@ -212,7 +225,7 @@ class _UnitParser:
         kind, value = self._peek()
         if kind == "sup":
             self._take()
-            return int(value.translate(_SUPERSCRIPTS))
+            return self._bounded(int(value.translate(_SUPERSCRIPTS)))
         if not (kind == "op" and value in ("^", "**")):
             return 1
         self._take()
@@ -227,7 +240,15 @@ class _UnitParser:
             raise ValueError(f"expected an integer exponent in unit '{self.text}'")
         if parenthesised and self._take() != ("op", ")"):
             raise ValueError(f"missing ')' in unit '{self.text}'")
-        return sign * int(value)
+        return self._bounded(sign * int(value))
+
+    def _bounded(self, exponent: int) -> int:
+        if abs(exponent) > MAX_UNIT_EXPONENT:
+            raise ValueError(
+                f"unit exponent {exponent} in '{self.text}' is out of range "
+                f"(at most ±{MAX_UNIT_EXPONENT})"
+            )
+        return exponent
 
 
 def parse_unit(unit: str) -> tuple[Fraction, Vector, Fraction]:
@@ -297,12 +318,20 @@ def parse_quantity(value: str | float | int, dimension: Dimension | str) -> floa
             value, f"expected a number or a string, got {type(value).__name__}", expected
         )
     if not isinstance(value, str):
-        result = float(value)
+        try:
+            result = float(value)
+        except OverflowError:  # an integer beyond the float range
+            raise UnitError(value, "number out of range", expected) from None
     else:
+        if len(value) > MAX_TEXT_LENGTH:
+            raise UnitError(
+                value[:40] + "...", f"longer than {MAX_TEXT_LENGTH} characters", expected
+            )
         match = _NUMBER.match(value)
         if match is None:
             raise UnitError(value, "does not start with a number", expected)
         number, unit = match.groups()
+        _check_decimal_exponent(value, number, expected)
         try:
             factor, vector, offset = parse_unit(unit)
         except ValueError as exc:
@@ -318,6 +347,21 @@ def parse_quantity(value: str | float | int, dimension: Dimension | str) -> floa
     if not math.isfinite(result):
         raise UnitError(value, "not a finite number", expected)
     return result
+
+
+def _check_decimal_exponent(text: str, number: str, expected: Dimension) -> None:
+    """Refuse a number whose decimal exponent is beyond :data:`MAX_DECIMAL_EXPONENT`.
+
+    Checked on the text, before any exact arithmetic: ``Fraction(Decimal("1e999999999"))``
+    would build a billion-digit integer.
+    """
+    adjusted = Decimal(number).adjusted()  # cheap: reads the exponent, builds no integer
+    if abs(adjusted) > MAX_DECIMAL_EXPONENT:
+        raise UnitError(
+            text,
+            f"number out of range (magnitude 1e{adjusted}; floats end near 1e±308)",
+            expected,
+        )
 
 
 def _decimal_text(number: Decimal) -> str:

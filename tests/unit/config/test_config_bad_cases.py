@@ -200,6 +200,8 @@ BAD_CASES = [
 def test_bad_case_is_rejected_with_key_and_value(tmp_path, text, overrides, key, value):
     path = tmp_path / "bad.toml"
     path.write_text(text, encoding="utf-8")
+    if not text:  # overrides of the default case
+        path = None
     with pytest.raises(ConfigError) as info:
         load_case(path, overrides)
     error = info.value

@@ -38,7 +38,7 @@ NON_DEFAULT = [
     ["gas.total_temperature=21.3 degC", "gas.cfl=0.3", "gas.steady_tolerance=1.234567e-7"],
     ["gas.inlet_turbulence_intensity=3.3 %"],
     [
-        "particles.diameter=0.0000123456789",
+        "particles.diameter=0.0000123456789 m",
         "particles.diameter_distribution=lognormal",
         "particles.diameter_std=4.1 um",
     ],

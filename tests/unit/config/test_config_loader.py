@@ -19,7 +19,7 @@ def test_file_is_merged_over_the_defaults(tmp_path):
     path = write(
         tmp_path,
         '[case]\nname = "small"\n[gas]\ninlet_total_pressure = "87 psi"\nflux = "hllc"\n'
-        "[particles]\ndiameter = 2.0e-5\n",
+        '[particles]\ndiameter = "2.0e-5 m"\n',
     )
     case = load_case(path)
     assert case.name == "small"
@@ -30,8 +30,20 @@ def test_file_is_merged_over_the_defaults(tmp_path):
     assert load_case(str(path)) == case
 
 
-def test_empty_file_is_the_default_case(tmp_path):
-    assert load_case(write(tmp_path, "")) == Case()
+def test_empty_file_is_refused_not_taken_as_a_third_case(tmp_path):
+    for text in ("", "# only a comment\n"):
+        with pytest.raises(ConfigError) as info:
+            load_case(write(tmp_path, text))
+        assert info.value.key == "CASE"
+        assert "the case file is empty" in str(info.value)
+        assert "aajet show-config quickstart" in str(info.value)
+
+
+def test_a_file_without_a_name_is_named_after_the_file(tmp_path):
+    case = load_case(write(tmp_path, "[gas]\ncfl = 0.5\n", name="my case-1.toml"))
+    assert case.name == "my_case-1"
+    assert case.output_directory.name == "my_case-1"
+    assert load_case(write(tmp_path, '[case]\nname = "x"\n', name="y.toml")).name == "x"
 
 
 @pytest.mark.parametrize(
@@ -40,7 +52,9 @@ def test_empty_file_is_the_default_case(tmp_path):
         ('gas.inlet_total_pressure="0.43 MPa"', "gas", "inlet_total_pressure", 0.43e6),
         ("gas.inlet_total_pressure=0.43 MPa", "gas", "inlet_total_pressure", 0.43e6),
         ("gas.inlet_total_pressure=0.43MPa", "gas", "inlet_total_pressure", 0.43e6),
-        ("gas.inlet_total_pressure=430000", "gas", "inlet_total_pressure", 4.3e5),
+        ("gas.ambient_pressure=101000", "gas", "ambient_pressure", 1.01e5),
+        ("gas.total_temperature=300", "gas", "total_temperature", 300.0),
+        ("output.checkpoint_every=0", "output", "checkpoint_every", 0.0),
         ("gas.inlet_turbulence_intensity=3 %", "gas", "inlet_turbulence_intensity", 0.03),
         ("coupling.support_factor=2.5", "coupling", "support_factor", 2.5),
         ("coupling.support_factor=2", "coupling", "support_factor", 2.0),
@@ -92,12 +106,12 @@ def test_error_message_format():
         load_case(overrides=['gas.inlet_total_pressure="0.6 MPaa"'])
     error = info.value
     assert str(error) == (
-        "gas.inlet_total_pressure = '0.6 MPaa': unknown unit 'MPaa'; allowed: a pressure such as "
-        '"0.6 MPa", "87 psi", "6 bar" or a number in Pa'
+        "gas.inlet_total_pressure = '0.6 MPaa': unknown unit 'MPaa'; allowed: a pressure with its "
+        'unit, such as "0.6 MPa", "87 psi", "6 bar"'
     )
     assert error.key == "gas.inlet_total_pressure"
     assert error.value == "0.6 MPaa"
-    assert error.allowed.startswith("a pressure such as")
+    assert error.allowed.startswith("a pressure with its unit")
     assert error.errors == [error]
 
 

@@ -38,4 +38,11 @@ class OutputSection(Section):
     checkpoint_wall_every: float = quantity(
         0.0, TIME, "min", "wall-clock interval between checkpoints; 0: none", ge=0.0, le=1e6
     )
-    keep_checkpoints: int = integer(3, "number of most recent checkpoints kept", ge=1)
+    keep_checkpoints: int = integer(3, "number of most recent checkpoints kept", ge=1, le=1000)
+    gas_checkpoint_every: int = integer(
+        500,
+        "iterations of the steady gas solve between its checkpoints (resumed by --resume); "
+        "0: none",
+        ge=0,
+        le=10_000_000,
+    )

@@ -144,6 +144,14 @@ class ParticlesSection(Section):
         ge=0.0,
         le=1.0,
     )
+    max_loading_ratio: float = _ratio(
+        10.0,
+        "largest accepted abrasive-to-air mass loading: mass_flow_rate over the isentropic "
+        "choked air mass flow of the nozzle (paper cases: up to 1.4); raise it to confirm a "
+        "denser flow",
+        gt=0.0,
+        le=100.0,
+    )
     injection_velocity: float = quantity(
         5.0,
         VELOCITY,
@@ -154,7 +162,7 @@ class ParticlesSection(Section):
     )
     injection_patch: str = text(
         "inlet",
-        "boundary patch at which particles are injected",
+        "boundary patch at which particles are injected; it must be an inlet patch of the mesh",
         pattern=r"\S+",
         pattern_text="a patch name (no spaces)",
     )

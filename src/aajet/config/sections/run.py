@@ -32,7 +32,13 @@ class RunSection(Section):
     gas_time_step: float | None = quantity(
         None, TIME, "s", 'gas time step; "auto": from gas.cfl', gt=0.0, le=1e-3, auto=True
     )
-    threads: int = integer(0, "worker threads of the numba kernels; 0: all cores", ge=0)
+    threads: int = integer(
+        0,
+        "worker threads of the numba kernels; 0: all that Numba may use (NUMBA_NUM_THREADS, "
+        "by default the CPU cores); at most that number",
+        ge=0,
+        le=4096,
+    )
     seed: int = integer(12345, "seed of the run's other random numbers", ge=0)
 
     def issues(self) -> list[ConfigError]:
