@@ -268,6 +268,11 @@ class Mesh:
             raise MeshError("negative owner index")
         if ni and self.neighbour.min() < 0:
             raise MeshError("negative neighbour index")
+        top = max(int(self.owner.max(initial=-1)), int(self.neighbour.max(initial=-1)))
+        if top >= nf:  # a closed cell has at least 4 faces, a face at most 2 cells
+            raise MeshError(
+                f"cell index {top} out of range: a mesh of {nf} faces has fewer than {nf} cells"
+            )
         if ni and np.any(self.owner[:ni] >= self.neighbour):
             bad = int(np.argmax(self.owner[:ni] >= self.neighbour))
             raise MeshError(f"internal face {bad}: owner must be lower than neighbour")

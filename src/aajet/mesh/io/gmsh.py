@@ -100,8 +100,16 @@ def read_gmsh(
     except Exception as exc:  # meshio raises many kinds of errors
         raise MeshError(f"{path}: cannot read gmsh file: {exc}") from exc
     points = np.ascontiguousarray(msh.points, dtype=np.float64)
+    if points.ndim != 2 or points.shape[0] == 0:
+        raise MeshError(f"{path}: no nodes")
     if points.shape[1] == 2:
         raise MeshError(f"{path}: 2-D mesh; aajet needs 3-D volume cells")
+    bad = np.flatnonzero(~np.all(np.isfinite(points), axis=1))
+    if bad.size:
+        raise MeshError(
+            f"{path}: {bad.size} node(s) with non-finite coordinates (first: node index "
+            f"{int(bad[0])}, {points[bad[0]].tolist()})"
+        )
     physical = msh.cell_data.get("gmsh:physical")
     names = _group_names(msh)
 
