@@ -44,13 +44,34 @@ def build_parser() -> argparse.ArgumentParser:
         register = getattr(module, "register", None)
         if register is not None:
             register(subparsers)
+    for sub in subparsers.choices.values():  # -v also after the sub-command: aajet check -v
+        sub.add_argument(
+            "-v", "--verbose", action="count", default=argparse.SUPPRESS,
+            help="more log output (-vv for debug)",
+        )  # fmt: skip
     return parser
+
+
+def _stray_arguments(parser: argparse.ArgumentParser, extra: list[str], args: argparse.Namespace):
+    """Refuse arguments argparse did not take; a unit split off a ``--set`` value is named."""
+    from aajet.cli._case import print_config_error, unquoted_value_hint
+
+    overrides = list(getattr(args, "overrides", ()) or ())
+    for token in extra:
+        hint = unquoted_value_hint(token, overrides)
+        if hint is not None:
+            print_config_error(hint, f"aajet {args.command}")
+            return EXIT_INVALID_INPUT
+    parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    return EXIT_INVALID_INPUT  # pragma: no cover - parser.error exits
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``aajet`` console script; returns the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        return _stray_arguments(parser, extra, args)
     level = (logging.WARNING, logging.INFO, logging.DEBUG)[min(args.verbose, 2)]
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     # the run log (log.txt) lowers the aajet logger to INFO; the terminal keeps its own level

@@ -41,6 +41,56 @@ def print_config_error(error: ConfigError, label: str, stream: TextIO | None = N
         print(f"  {line}", file=stream)
 
 
+def positive_int(text: str) -> int:
+    """An ``argparse`` type: an integer of at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
+
+
+def _looks_like_unit(text: str) -> bool:
+    from aajet.config.units import parse_unit
+
+    if not text or text[0].isdigit() or "/" in text and text.endswith(".toml"):
+        return False
+    try:
+        parse_unit(text)
+    except ValueError:
+        return False
+    return True
+
+
+def unquoted_value_hint(token: str, overrides: list[str]) -> ConfigError | None:
+    """The error for a unit split off an unquoted ``--set`` value, or ``None``.
+
+    ``--set gas.inlet_total_pressure=0.43 MPa`` reaches the program as the override
+    ``gas.inlet_total_pressure=0.43`` and a stray word ``MPa`` (taken for the CASE, or left
+    over). When ``token`` is a unit and some override's value is a bare number, this names it
+    and shows the quoted form.
+    """
+    if not _looks_like_unit(token):
+        return None
+    for text in overrides:
+        key, sep, value = text.partition("=")
+        try:
+            float(value)
+        except ValueError:
+            continue
+        if sep:
+            return ConfigError(
+                f"'{token}' looks like the unit of --set {text}, split off because the value "
+                "was not quoted",
+                key="--set",
+                value=f"{text} {token}",
+                allowed=f'the value in quotes: --set {key}="{value} {token}"',
+            )
+    return None
+
+
 def case_from_args(args: argparse.Namespace) -> Case:
     """Load the case named by ``args.case`` with ``args.overrides``.
 
@@ -50,5 +100,17 @@ def case_from_args(args: argparse.Namespace) -> Case:
     try:
         return load_case(args.case, getattr(args, "overrides", ()) or ())
     except ConfigError as error:
-        print_config_error(error, case_label(args))
+        shown = with_unquoted_hint(error, args)
+        label = case_label(args) if shown is error else f"aajet {args.command}"
+        print_config_error(shown, label)
         raise SystemExit(2) from None
+
+
+def with_unquoted_hint(error: ConfigError, args: argparse.Namespace) -> ConfigError:
+    """``error``, with the CASE problem replaced by :func:`unquoted_value_hint` where it fits."""
+    if args.case is None or error.key != "CASE":
+        return error
+    hint = unquoted_value_hint(args.case, list(getattr(args, "overrides", ()) or ()))
+    if hint is None:
+        return error
+    return ConfigError.combine([hint if e.key == "CASE" else e for e in error.errors])

@@ -10,29 +10,44 @@ output directory) ``fields/gas_steady.vtu`` + ``fields/gas.pvd``, ``statistics/
 gas_centerline.csv``, ``statistics/gas_exit_profile.csv``, ``statistics/gas_summary.json`` and
 ``case.resolved.toml``.
 
-With ``--resume``: continue the coupled run of the case in DIR from its newest valid checkpoint
+With ``--resume``: continue the run of the case in DIR from its newest valid checkpoint
 (``DIR/checkpoints/``, written every ``output.checkpoint_every`` of simulated time, on a
-failure and on Ctrl-C); the results equal those of an uninterrupted run. ``run.end_time`` and
-the ``[output]`` settings may differ from the checkpointed run, nothing else (exit code 2
-otherwise, as for a missing checkpoint).
+failure, on Ctrl-C and SIGTERM; or, before the coupled run, the steady gas solve's in
+``DIR/checkpoints/gas_steady/``); the results equal those of an uninterrupted run.
+``run.end_time`` and the ``[output]`` settings may differ from the checkpointed run, nothing
+else (exit code 2 otherwise, naming the keys that differ, as for a missing checkpoint).
+Without ``--resume``, a DIR that holds checkpoints is refused (exit code 2) unless
+``--overwrite`` deletes them.
+
+Every input is checked before any work (:func:`aajet.study.preflight.preflight`).
 
 Exit codes: 0 completed; 1 the run failed (non-finite or negative gas density or pressure, a
 particle outside the mesh, an exploding contact: the message names the time, step, cell or
-particle and the quantity, and a checkpoint of the last good state is written); 2 invalid
-input or no compatible checkpoint to resume; 130 interrupted by Ctrl-C (a checkpoint of the
-state is written and the message says how to resume).
+particle and the quantity, and a checkpoint of the last good state is written), or an output
+could not be written (the message names the file, e.g. a full disk); 2 invalid input, a folder
+holding another run's checkpoints, or no compatible checkpoint to resume; 130 interrupted by
+Ctrl-C, 143 by SIGTERM (a checkpoint, the statistics and figures so far and a summary with
+status ``interrupted`` are written, and the message says how to resume).
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
 
 from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
-from aajet.cli._case import add_case_arguments, case_from_args
+from aajet.cli._case import (
+    add_case_arguments,
+    case_from_args,
+    case_label,
+    positive_int,
+    print_config_error,
+)
+from aajet.config import ConfigError
 
 logger = logging.getLogger(__name__)
 
@@ -57,8 +72,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--out", metavar="DIR", default=None, help="output folder (default: results/<case>)"
     )
     parser.add_argument(
-        "--max-iterations", type=int, default=None, metavar="N",
-        help="iteration limit of the steady gas solve (default: gas.steady_max_iterations)",
+        "--max-iterations", type=positive_int, default=None, metavar="N",
+        help="iteration limit of the steady gas solve, at least 1 (default: "
+        "gas.steady_max_iterations)",
     )  # fmt: skip
     parser.add_argument(
         "--gas-cache", metavar="DIR", default=None,
@@ -67,33 +83,42 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
         "--resume", action="store_true",
-        help="continue the coupled run in DIR from its newest valid checkpoint",
+        help="continue the run in DIR from its newest valid checkpoint",
+    )  # fmt: skip
+    parser.add_argument(
+        "--overwrite", action="store_true",
+        help="delete the checkpoints of an earlier run in DIR and start again from t = 0",
     )  # fmt: skip
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the case; 0 completed, 1 run-time failure, 2 invalid input, 130 interrupted."""
+    """Run the case; 0 completed, 1 run-time failure, 2 invalid input, 130/143 interrupted."""
     case = case_from_args(args)
     out = Path(args.out) if args.out else Path(case.output_directory)
     progress = not args.no_progress
     from aajet.io.checkpoint import CheckpointError
     from aajet.simulation import SimulationError
 
-    if args.resume and args.gas_only:
-        print("aajet run: --resume continues a coupled run; not with --gas-only", file=sys.stderr)
-        return EXIT_INVALID_INPUT
     try:
+        _check_folder_option("--gas-cache", args.gas_cache)
         if args.gas_only:
-            summary = run_gas_only(case, out, args.max_iterations, progress=progress)
+            summary = run_gas_only(
+                case, out, args.max_iterations, progress=progress, resume=args.resume,
+                overwrite=args.overwrite,
+            )  # fmt: skip
             _print_gas_summary(summary, out)
         else:
             from aajet.study import run_case
 
             summary = run_case(
-                case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume
-            )
+                case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume,
+                overwrite=args.overwrite,
+            )  # fmt: skip
             _print_run_summary(summary, out)
+    except ConfigError as error:
+        print_config_error(error, case_label(args))
+        return EXIT_INVALID_INPUT
     except SimulationError as error:
         print(f"aajet run: the run failed: {error}; outputs so far are in {out}", file=sys.stderr)
         return EXIT_FAILURE
@@ -103,28 +128,58 @@ def run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt as error:
         text = str(error) or f"interrupted; continue with 'aajet run CASE --resume --out {out}'"
         print(f"aajet run: {text}", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    except (ValueError, OSError) as error:
+        return int(getattr(error, "exit_status", EXIT_INTERRUPTED))
+    except OSError as error:
+        print(f"aajet run: {error}; outputs so far are in {out}", file=sys.stderr)
+        return EXIT_FAILURE
+    except ValueError as error:
         print(f"aajet run: {error}", file=sys.stderr)
         return EXIT_FAILURE
     return EXIT_OK
 
 
+def _check_folder_option(option: str, value: str | None) -> None:
+    if value is not None and Path(value).exists() and not Path(value).is_dir():
+        raise ConfigError(
+            "exists and is not a folder", key=option, value=value,
+            allowed="a folder (created if missing), not an existing file",
+        )  # fmt: skip
+
+
 def run_gas_only(
-    case: Any, out: Path, max_iterations: int | None = None, progress: bool = True
+    case: Any,
+    out: Path,
+    max_iterations: int | None = None,
+    progress: bool = True,
+    resume: bool = False,
+    overwrite: bool = False,
 ) -> dict[str, Any]:
-    """Steady gas solution of ``case`` written to ``out``; returns the summary dictionary."""
+    """Steady gas solution of ``case`` written to ``out``; returns the summary dictionary.
+
+    The case is checked first and the solve checkpoints itself in ``out`` (``resume``
+    continues it; a folder holding checkpoints needs ``resume`` or ``overwrite``).
+    """
     from aajet import __version__
     from aajet.config import case_to_toml
+    from aajet.io.run_folder import GAS_CHECKPOINT_FOLDER, prepare_run_folder
     from aajet.mesh import build_mesh
     from aajet.mesh.io.atomic import atomic_write_text
     from aajet.study.gas_outputs import write_gas_outputs
-    from aajet.study.gas_stage import solve_gas
+    from aajet.study.interrupts import sigterm_as_interrupt
+    from aajet.study.preflight import preflight
+    from aajet.study.steady_checkpoints import solve_gas_checkpointed
+    from aajet.study.threads import numba_threads
 
-    mesh = build_mesh(case.mesh)
-    model, summary = solve_gas(case, mesh, max_iterations=max_iterations, progress=progress)
+    preflight(case)
+    prepare_run_folder(out, resume=resume, overwrite=overwrite)
+    with sigterm_as_interrupt(), numba_threads(case.run.threads):
+        mesh = build_mesh(case.mesh)
+        model, summary = solve_gas_checkpointed(
+            case, mesh, out, max_iterations=max_iterations, progress=progress, resume=resume
+        )
     write_gas_outputs(model, case, out, summary)
     atomic_write_text(out / "case.resolved.toml", f"# aajet {__version__}\n" + case_to_toml(case))
+    shutil.rmtree(out / GAS_CHECKPOINT_FOLDER, ignore_errors=True)  # solved: outputs written
     return summary
 
 

@@ -88,7 +88,7 @@ def _unitless(spec: FieldSpec, key: str, raw: Any, shown: Any, strict: bool) -> 
     if not spec.bare_si:
         raise ConfigError(
             f"no unit; bare numbers are SI, so this would be {raw} {si}; "
-            f"write the unit, e.g. \"{raw} {spec.unit}\" or \"{raw} {si}\"",
+            f'write the unit, e.g. "{raw} {spec.unit}" or "{raw} {si}"',
             key=key,
             value=shown,
             allowed=spec.dimension.allowed(spec.examples, bare_si=False),

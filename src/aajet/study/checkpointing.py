@@ -20,7 +20,10 @@ What a checkpoint of the AAJ study holds (``/state`` of :class:`aajet.io.Checkpo
 Fingerprint (:func:`resume_fingerprint`): SHA-256 of the resolved case TOML with the whole
 ``[output]`` table and the ``end_time`` line of ``[run]`` removed. Those may change on a resume
 (write other outputs, run longer); any other change (mesh, gas, particles, coupling, seed,
-statistics start, case name) makes the checkpoint belong to another case and is refused.
+statistics start, case name) makes the checkpoint belong to another case and is refused,
+naming every key that differs with both values (:func:`differing_keys`). A key absent from the
+checkpoint's case (added to aajet after it was written) counts as unchanged when this case has
+its default value.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import copy
 import json
 import logging
 import re
+import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +42,7 @@ from aajet import __version__
 from aajet.config import Case, case_to_toml
 from aajet.io import CheckpointManager
 from aajet.io.checkpoint import CheckpointError, case_fingerprint, validate_compatible
+from aajet.io.run_folder import checkpoint_files
 
 logger = logging.getLogger(__name__)
 
@@ -236,22 +241,113 @@ def restore_state(
     return int(data["clock"]["step"]), unpack_snapshots(data["snapshots"])
 
 
+def _flat(text: str) -> dict[str, object]:
+    data = tomllib.loads(text)
+    return {
+        f"{section}.{key}": value
+        for section, table in data.items()
+        if isinstance(table, dict)
+        for key, value in table.items()
+    }
+
+
+def differing_keys(checkpoint_toml: str, case: Case) -> list[tuple[str, object, object]]:
+    """The keys that a resume may not change and that differ from the checkpoint's case.
+
+    Parameters
+    ----------
+    checkpoint_toml : str
+        The resolved case stored in the checkpoint (``case_toml``).
+    case : Case
+        This run's case.
+
+    Returns
+    -------
+    list of (key, value in the checkpoint, value now)
+        Values as written in a case file; ``None`` for a key one of the two lacks. ``[output]``
+        and ``run.end_time`` are left out (they may change); a key the checkpoint lacks whose
+        value now is its default is left out too.
+    """
+    old = _flat(_fingerprint_text(checkpoint_toml))
+    new = _flat(_fingerprint_text(case_to_toml(case)))
+    defaults = _flat(_fingerprint_text(case_to_toml(Case())))
+    found = []
+    for key in sorted(set(old) | set(new), key=lambda k: (k.split(".")[0], k)):
+        before, now = old.get(key), new.get(key)
+        if before == now:
+            continue
+        if key not in old and key in defaults and now == defaults[key]:
+            continue  # a key added after the checkpoint was written, at its default
+        found.append((key, before, now))
+    return found
+
+
+def _refuse_other_case(path: Path, header: Any, data: dict, case: Case) -> None:
+    """Raise the CheckpointError of a checkpoint of other settings, naming the keys."""
+    text = data.get("case_toml")
+    changes = differing_keys(str(text), case) if isinstance(text, str) else None
+    if changes == []:
+        logger.info("checkpoint %s: other fingerprint, but only keys added since at their "
+                    "defaults differ; resuming", path)  # fmt: skip
+        return
+    if changes is None:
+        validate_compatible(header, resume_fingerprint(case), case_name=case.case.name)
+        return
+    shown = "; ".join(f"{key}: {before!r} in the checkpoint, {now!r} now"
+                      for key, before, now in changes)  # fmt: skip
+    raise CheckpointError(
+        f"checkpoint {path} was written with other settings: {shown}. A resume may change only "
+        "run.end_time and [output]; resume with the checkpoint's settings, or start again with "
+        "--overwrite (or another --out)"
+    )
+
+
+def resume_point(out: Path, case: Case, keep_last: int) -> dict | None:
+    """The state a ``--resume`` of ``case`` in ``out`` continues from.
+
+    Returns
+    -------
+    dict or None
+        The newest valid coupled checkpoint's state; None when the folder holds only
+        checkpoints of the steady gas solve (the run then continues that solve).
+
+    Raises
+    ------
+    CheckpointError
+        No valid checkpoint at all, or one of other settings (the keys named).
+    """
+    manager_dir = Path(out) / CHECKPOINT_FOLDER
+    coupled = [p for p in checkpoint_files(out) if p.parent == manager_dir]
+    if not coupled:
+        if checkpoint_files(out):
+            logger.info("no coupled checkpoint in %s: continuing the steady gas solve", out)
+            return None
+        raise CheckpointError(
+            f"no valid checkpoint in {manager_dir} to resume from; run without --resume"
+        )
+    return find_resume_checkpoint(out, case, keep_last)[1]
+
+
 def find_resume_checkpoint(out: Path, case: Case, keep_last: int) -> tuple[Path, dict]:
     """The newest valid checkpoint of ``out`` for ``case`` and its state.
 
     Raises
     ------
     CheckpointError
-        If there is no valid checkpoint, or it belongs to another case or format.
+        If there is no valid checkpoint, or it belongs to another case or format (naming
+        the keys that differ).
     """
     manager = checkpoint_manager(out, keep_last)
     path = manager.latest_valid()
     if path is None:
         raise CheckpointError(
-            f"no valid checkpoint in {manager.directory} to resume from; run without --resume"
+            f"no valid checkpoint in {manager.directory} to resume from; run without --resume "
+            "(with --overwrite to replace the damaged ones)"
         )
     header = manager.read_header(path)
-    validate_compatible(header, resume_fingerprint(case), case_name=case.case.name)
+    validate_compatible(header, header.fingerprint, case_name=case.case.name)  # the version
     data = manager.read(path)
+    if header.fingerprint != resume_fingerprint(case):
+        _refuse_other_case(path, header, data, case)
     logger.info("resuming from %s (t = %.6e s, step %d)", path, header.time, header.step)
     return path, data

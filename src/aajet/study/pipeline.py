@@ -8,10 +8,19 @@ The coupled transient is driven by :class:`aajet.simulation.Simulation` with the
 particle snapshots every ``output.every`` (axial statistics, ``particles/*.vtp``), gas fields
 every ``output.fields_every`` and a progress bar; the exit and free-jet planes are recorded by
 the DEM plane recorders.
+
+Reliability: the case is checked first (:func:`aajet.study.preflight.preflight`) and the folder
+prepared (:func:`aajet.io.run_folder.prepare_run_folder`: a folder holding checkpoints needs
+``resume`` or ``overwrite``); the steady gas checkpoints itself
+(:mod:`aajet.study.steady_checkpoints`); every coupled step is checked for a blow-up
+(:func:`aajet.study.blowup.blowup_check`), every :data:`HEALTH_CHECK_EVERY` steps fully; a
+failure or an interrupt (Ctrl-C, SIGTERM) writes a checkpoint and the outputs of the last
+consistent state, with status ``failed`` or ``interrupted``.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import sys
@@ -33,12 +42,17 @@ from aajet.io import (
     attach_log_file,
     detach_log_file,
 )
+from aajet.io.run_folder import prepare_run_folder
 from aajet.mesh import build_mesh
 from aajet.simulation import Schedule, Simulation, SimulationError
 from aajet.study import checkpointing
+from aajet.study.blowup import blowup_check
 from aajet.study.gas_outputs import write_gas_outputs
-from aajet.study.gas_stage import steady_gas
+from aajet.study.interrupts import RunInterrupted, last_signal, sigterm_as_interrupt
+from aajet.study.preflight import preflight
 from aajet.study.results import write_results
+from aajet.study.steady_checkpoints import steady_gas_checkpointed
+from aajet.study.threads import numba_threads
 
 logger = logging.getLogger(__name__)
 
@@ -221,9 +235,29 @@ class _RunCheckpoints:
         return self.last_written
 
     def periodic(self, sim: Simulation) -> None:
-        """Checkpoint of the current state (its own schedule marked first)."""
+        """Checkpoint of the current state (its own schedule marked first), after a full
+        health check; it becomes the last good state."""
+        health_check(sim.model)
         self.schedules["checkpoint"].mark(sim.time, time.perf_counter())
-        self.write_state(self.capture(sim))
+        state = self.capture(sim)
+        self.write_state(state)
+        self.last_good = state
+
+    def restore_last_good(self) -> bool:
+        """Put the last good state back into the model (and the snapshots); True if done.
+
+        After a failure the model holds the broken state; the outputs are then those of the
+        last good state, the one the checkpoint holds.
+        """
+        if self.last_good is None:
+            return False
+        try:
+            _, restored = checkpointing.restore_state(self.last_good, self.model, self.schedules)
+        except (ValueError, KeyError) as exc:
+            logger.error("could not restore the last good state: %s", exc)
+            return False
+        self.snapshots[:] = restored
+        return True
 
     def remember(self, sim: Simulation) -> None:
         """In-memory copy of the state, taken after a successful health check."""
@@ -237,6 +271,7 @@ class _RunCheckpoints:
         clock = self.last_good["clock"]
         logger.error("checkpoint of the last good state (t = %.6e s, step %d): %s",
                      clock["time"], clock["step"], path)  # fmt: skip
+        self.restore_last_good()
 
     def on_interrupt(self, sim: Simulation) -> None:
         if sim.in_step:  # interrupted inside a step: the current state is half updated
@@ -244,6 +279,7 @@ class _RunCheckpoints:
                 logger.warning("interrupted inside the first steps: no checkpoint written")
                 return
             path = self.write_state(self.last_good)
+            self.restore_last_good()
         else:
             path = self.write_state(self.capture(sim))
         logger.warning("interrupted: checkpoint %s written; continue with 'aajet run CASE "
@@ -271,6 +307,7 @@ def run_case(
     max_gas_iterations: int | None = None,
     resume: bool = False,
     checks: Sequence[Callable[[Simulation], None]] = (),
+    overwrite: bool = False,
 ) -> dict[str, Any]:
     """Run the AAJ study of ``case`` into ``out_dir``; return the summary dictionary.
 
@@ -294,6 +331,9 @@ def run_case(
     checks : sequence of callable
         Extra checks called after every coupled step, before the health check (monitoring,
         tests); they may raise :class:`SimulationError` or ``KeyboardInterrupt``.
+    overwrite : bool
+        Delete the checkpoints of an earlier run in ``out_dir`` and start from t = 0 (without it
+        or ``resume``, a folder holding checkpoints is refused).
 
     Returns
     -------
@@ -305,30 +345,44 @@ def run_case(
     SimulationError
         When the coupled run fails (after the outputs and a checkpoint of the last good state
         are written).
-    KeyboardInterrupt
-        On Ctrl-C, after a checkpoint is written (resume with ``resume=True``).
+    aajet.study.interrupts.RunInterrupted
+        On Ctrl-C or SIGTERM (a ``KeyboardInterrupt``), after a checkpoint and the outputs of
+        what was collected (status ``interrupted``); resume with ``resume=True``.
     aajet.io.checkpoint.CheckpointError
-        With ``resume``: no valid checkpoint, or one of another case.
+        With ``resume``: no valid checkpoint, or one of other settings (the keys named).
+    aajet.config.ConfigError
+        The case fails :func:`aajet.study.preflight.preflight`, or the folder holds checkpoints
+        and neither ``resume`` nor ``overwrite`` is given.
+    OSError
+        An output could not be written (:class:`aajet.mesh.io.atomic.OutputWriteError`, naming
+        the file; a full disk), after which the earlier checkpoints are still there.
     """
     t_start = time.perf_counter()
     out = Path(out_dir) if out_dir is not None else Path(case.output_directory)
+    preflight(case)
+    prepare_run_folder(out, resume=resume, overwrite=overwrite)
     case_toml = case_to_toml(case)
     fingerprint = checkpointing.resume_fingerprint(case)
     restart: dict[str, Any] | None = None
     if resume:
-        _, restart = checkpointing.find_resume_checkpoint(out, case, case.output.keep_checkpoints)
+        restart = checkpointing.resume_point(out, case, case.output.keep_checkpoints)
     run_dir = RunDirectory(out)
     run_dir.write_resolved_case(f"# aajet {__version__}\n" + case_toml)
     handler = attach_log_file(out)
     cache = Path(gas_cache_dir) if gas_cache_dir is not None else out.parent / ".gas_cache"
     progress_bar: _Progress | None = None
+    guards = contextlib.ExitStack()
+    guards.enter_context(sigterm_as_interrupt())
+    guards.enter_context(numba_threads(case.run.threads))
     try:
         logger.info("aajet %s: case %s into %s%s", __version__, case.case.name, out,
                     " (resumed)" if restart else "")  # fmt: skip
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)
         if restart is None:
-            gas, gas_info = steady_gas(case, mesh, cache, max_gas_iterations, progress)
+            gas, gas_info = steady_gas_checkpointed(
+                case, mesh, out, cache, max_gas_iterations, progress, resume=resume
+            )
             write_gas_outputs(gas, case, out, gas_info)
         else:
             from aajet.gas import GasModel, GasParams
@@ -412,7 +466,7 @@ def run_case(
         callbacks.append((Schedule(wall_interval=0.5, at_end=True), progress_bar))
         sim = Simulation(
             model, case.run.end_time, callbacks=callbacks,
-            checks=[*checks, _health_check(HEALTH_CHECK_EVERY, checkpoints)],
+            checks=[*checks, blowup_check, _health_check(HEALTH_CHECK_EVERY, checkpoints)],
             on_failure=[checkpoints.on_failure], on_interrupt=[checkpoints.on_interrupt],
             defer_interrupt=True,
         )  # fmt: skip
@@ -424,23 +478,34 @@ def run_case(
         progress_bar.close()
         logger.info("coupled run %s at t = %.6e s after %d steps (%.1f s)",
                     result.status, result.time, sim.step_count, result.wall_time_s)  # fmt: skip
+        run_info: dict[str, Any] = {
+            "status": result.status,
+            "simulated_time_s": float(model.time),  # the last good state's after a failure
+            "wall_time_s": time.perf_counter() - t_start,
+            "coupled_wall_time_s": result.wall_time_s,
+            "steps": sim.step_count,
+            "resumed_from_time_s": restart_time,
+        }
+        if result.status == "failed":
+            run_info["error"] = str(result.error)
+            run_info["failed_at_time_s"] = float(result.time)
+        try:
+            summary = write_results(
+                case, out, model, gas_info, exit_rec.to_dict(), jet_rec.to_dict(), jet_z,
+                snapshots, run=run_info,
+            )  # fmt: skip
+        except (ValueError, RuntimeError) as exc:
+            if result.status == "completed":
+                raise
+            logger.error("statistics of the %s run not written: %s", result.status, exc)
+            summary = {"status": result.status, **run_info}
         if result.status == "interrupted":
-            raise KeyboardInterrupt(
+            raise RunInterrupted(
                 f"interrupted at simulated time {result.time:.6e} s (step {sim.step_count}); "
-                f"checkpoint {checkpoints.last_written}; continue with "
-                f"'aajet run CASE --resume --out {out}'"
+                f"checkpoint {checkpoints.last_written}; statistics, figures and report of the "
+                f"run so far in {out}; continue with 'aajet run CASE --resume --out {out}'",
+                last_signal(),
             )
-        summary = write_results(
-            case, out, model, gas_info, exit_rec.to_dict(), jet_rec.to_dict(), jet_z, snapshots,
-            run={
-                "status": result.status,
-                "simulated_time_s": result.time,
-                "wall_time_s": time.perf_counter() - t_start,
-                "coupled_wall_time_s": result.wall_time_s,
-                "steps": sim.step_count,
-                "resumed_from_time_s": restart_time,
-            },
-        )  # fmt: skip
         if result.status == "failed":
             error = result.error
             if checkpoints.last_written is not None and checkpoints.last_good is not None:
@@ -452,4 +517,5 @@ def run_case(
     finally:
         if progress_bar is not None:
             progress_bar.close()
+        guards.close()
         detach_log_file(handler)

@@ -51,6 +51,10 @@ def write_results(
 ) -> dict[str, Any]:
     """Compute the statistics of a finished (or stopped) run and write every result file.
 
+    ``statistics/summary.json`` is written first with status ``incomplete`` and, once every
+    table, figure and the report are written, again with the run's status: a run killed or
+    failing while it writes its outputs never reads as completed.
+
     Returns the summary dictionary written to ``statistics/summary.json``.
     """
     out = Path(out)
@@ -102,7 +106,7 @@ def write_results(
     for key in ("simulated_time_s", "wall_time_s", "particles_injected", "particles_in_domain",
                 "particles_exited", "air_mass_flow_rate", "status"):  # fmt: skip
         summary[key] = run[key]
-    write_summary_json(stats_dir / "summary.json", summary)
+    write_summary_json(stats_dir / "summary.json", dict(summary, status="incomplete"))
     write_plane_csv(stats_dir / "exit_plane.csv", exit_stats)
     write_plane_csv(stats_dir / "free_jet_plane.csv", jet_stats)
     write_regions_csv(stats_dir / "regions.csv", [exit_stats, jet_stats])
@@ -134,4 +138,5 @@ def write_results(
     figure("Gas velocity, k and epsilon across the nozzle exit (paper Figs. 11, 17)",
            "gas_exit.png", plot_gas_exit, gas_exit)  # fmt: skip
     write_report(out / "report.md", summary, figures, title=f"aajet run: {case.case.name}")
+    write_summary_json(stats_dir / "summary.json", summary)  # last: every output is written
     return summary

@@ -2,7 +2,7 @@
 
 A sweep file names a base case and the case-file keys to vary (a grid or zipped lists). Every
 generated case is validated before any work, then run as an independent Dask task, into its own
-folder ``<output>/cases/<case>``, by the case runner (``aajet.study:run_case`` unless the
+folder ``<output>/cases/<case>``, by the case runner (``aajet.study:run_sweep_case`` unless the
 sweep file names another, see :mod:`aajet.sweep.execute` for its contract). Cases that differ
 only in particle settings share one gas steady state; failed cases are recorded and the others
 go on; a re-run skips finished cases. The sweep ends with a comparison report (paper

@@ -14,8 +14,9 @@ steady state is cached in ``gas_cache_dir``, keyed by the mesh and gas settings.
 it in a Dask worker process, so it must be importable there (installed, or on the ``sys.path``
 that a local cluster's spawned workers inherit from the calling process).
 
-A case is *finished* when its ``statistics/summary.json`` exists and parses as a JSON object;
-a failed case has ``FAILED.json`` (error type, message, traceback) instead.
+A case is *finished* when its ``statistics/summary.json`` exists, parses as a JSON object and
+has status ``completed`` (or no status); a failed case has ``FAILED.json`` (error type,
+message, traceback) instead, or a summary with status ``failed``.
 
 Optionally, the runner's module also defines::
 
@@ -197,6 +198,11 @@ def execute_case(
         if summary is None:
             raise RunnerContractError(
                 f"runner {runner} returned without writing a valid {SUMMARY_FILE}"
+            )
+        if summary.get("status", "completed") != "completed":
+            raise RunnerContractError(
+                f"runner {runner} returned, but {SUMMARY_FILE} has status "
+                f"{summary.get('status')!r}, not 'completed'"
             )
         if not isinstance(returned, Mapping):
             raise RunnerContractError(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -11,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from aajet.io import read_json, write_json
-from aajet.sweep.execute import SUMMARY_FILE, read_summary
+from aajet.io.run_folder import CHECKPOINT_FOLDER, GAS_CHECKPOINT_FOLDER, checkpoint_files
+from aajet.sweep.execute import FAILED_FILE, SUMMARY_FILE, read_summary
 from aajet.sweep.spec import SweepCase, SweepSpec
 
 logger = logging.getLogger(__name__)
@@ -127,10 +129,63 @@ def case_record(spec: SweepSpec, sc: SweepCase) -> dict[str, Any]:
     }
 
 
+#: ``summary.json`` statuses of a case that completed (a summary without status: an older
+#: runner's, which wrote it only on success).
+COMPLETED_STATUSES = ("completed", None)
+
+
+def earlier_status(sc: SweepCase) -> str:
+    """What an earlier sweep left of ``sc``: its summary status, ``"failed"`` (FAILED.json),
+    ``"killed"`` (checkpoints, no summary) or ``"none"``."""
+    summary = read_summary(sc.out_dir)
+    if summary is not None:
+        status = summary.get("status")
+        return "completed" if status in COMPLETED_STATUSES else str(status)
+    if (sc.out_dir / FAILED_FILE).is_file():
+        return "failed"
+    if checkpoint_files(sc.out_dir):
+        return "killed"
+    return "none"
+
+
+def prepare_rerun(sc: SweepCase, resume: bool) -> str:
+    """Make the folder of a case about to run ready, and say how it runs.
+
+    A case that was interrupted, killed or stopped while writing its outputs keeps its
+    checkpoints (the runner resumes from them); one that failed, completed (and is run again)
+    or is run again from scratch (``resume`` False) has them deleted.
+
+    Returns
+    -------
+    str
+        ``"new"``, ``"resume"`` or ``"restart"``.
+    """
+    status = earlier_status(sc)
+    if status == "none":
+        return "new"
+    if resume and status in ("interrupted", "incomplete", "killed"):
+        logger.info("case %s: %s in an earlier run; resuming it from its checkpoints",
+                    sc.name, status if status != "killed" else "stopped")  # fmt: skip
+        return "resume"
+    for folder in (sc.out_dir / GAS_CHECKPOINT_FOLDER, sc.out_dir / CHECKPOINT_FOLDER):
+        if folder.is_dir():
+            shutil.rmtree(folder)
+    logger.info("case %s: %s in an earlier run; running it again from t = 0", sc.name, status)
+    return "restart"
+
+
 def earlier_outcome(sc: SweepCase) -> CaseOutcome | None:
-    """A finished outcome if ``sc`` finished in an earlier run with the same settings."""
+    """A finished outcome if ``sc`` completed in an earlier run with the same settings.
+
+    A case whose summary has another status (``failed``, ``interrupted``, ``incomplete``) is
+    not finished: it runs again, and the log says why.
+    """
     summary = read_summary(sc.out_dir)
     if summary is None:
+        return None
+    status = summary.get("status")
+    if status not in COMPLETED_STATUSES:
+        logger.warning("case %s: status %r in an earlier run; running it again", sc.name, status)
         return None
     record_path = sc.out_dir / CASE_RECORD
     if record_path.is_file():

@@ -41,6 +41,7 @@ from aajet.sweep.outcome import (
     case_record,
     earlier_outcome,
     outcome_of,
+    prepare_rerun,
     write_state,
 )
 from aajet.sweep.spec import SweepCase, SweepSpec
@@ -224,8 +225,10 @@ def run_sweep(
         starts a local cluster of worker processes.
     n_workers : workers of the local cluster (default: the CPU cores); never more than the
         cases to run. Ignored with ``scheduler_address``.
-    resume : skip the cases finished in an earlier run (``statistics/summary.json`` exists and
-        parses, same settings); failed cases are always run again. ``False`` runs every case.
+    resume : skip the cases completed in an earlier run (``statistics/summary.json`` exists,
+        parses, has status ``completed``, same settings); failed cases run again from t = 0,
+        interrupted or killed ones resume from their checkpoints. ``False`` runs every case
+        again from t = 0.
     progress : called with each case's outcome: skipped ones first, then as cases complete.
     report : write ``report.md``, ``comparison.csv`` and the figures at the end.
 
@@ -270,6 +273,7 @@ def run_sweep(
     )
     if pending:
         for sc in pending:
+            prepare_rerun(sc, resume)
             write_json(sc.out_dir / CASE_RECORD, case_record(spec, sc))
         cached = {sc.gas_key for sc in spec.cases if outcomes[sc.name].status == "finished"}
         with open_client(scheduler_address, n_workers, len(pending)) as client:

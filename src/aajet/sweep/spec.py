@@ -7,7 +7,7 @@ A sweep file is TOML::
     description = "..."                  # optional
     base = "zhu2021_baseline"            # a bundled case, or a case file relative to this file
     mode = "grid"                        # "grid": Cartesian product; "list": zipped lists
-    runner = "aajet.study:run_case" # optional, the function that runs one case
+    runner = "aajet.study:run_sweep_case"  # optional, the function that runs one case
     output = "results/sweeps/<name>"     # optional, relative to the working directory
 
     [parameters]                         # dotted case-file keys -> lists of values
@@ -18,7 +18,8 @@ A sweep file is TOML::
     "run.end_time" = "0.5 ms"
 
 Every problem (unknown keys, unequal lengths, a generated case that :func:`aajet.config.load_case`
-rejects) is collected and raised as one :class:`~aajet.config.ConfigError` before any work starts.
+or :func:`aajet.study.preflight.preflight` rejects) is collected and raised as one
+:class:`~aajet.config.ConfigError` before any work starts.
 Case ``i`` is named ``<sweep>_<i>_<slug>``, the slug listing ``key-value`` pairs (``=`` is not
 allowed in case names, see :data:`aajet.config.sections.case.NAME_PATTERN`), and runs into
 ``<output>/cases/<case name>``.
@@ -55,7 +56,7 @@ from aajet.sweep.keys import case_fingerprint, case_slug, gas_key
 
 logger = logging.getLogger(__name__)
 
-DEFAULT_RUNNER = "aajet.study:run_case"
+DEFAULT_RUNNER = "aajet.study:run_sweep_case"
 
 
 @dataclass(frozen=True)
@@ -172,6 +173,8 @@ def _build_cases(
     fixed: Mapping[str, Any],
 ) -> tuple[list[SweepCase], list[ConfigError]]:
     """Load every generated case; return the cases and the problems (case named in each)."""
+    from aajet.study.preflight import preflight  # not at import: sweep workers need no study
+
     fixed_overrides = [_override(k, v) for k, v in fixed.items()]
     try:
         load_case(base, fixed_overrides)
@@ -195,6 +198,7 @@ def _build_cases(
         ]
         try:
             case = load_case(base, overrides)
+            preflight(case)
         except ConfigError as exc:
             for error in exc.errors:  # the same bad value in several cases: one line
                 key = (error.key, repr(error.value), error.reason, error.allowed)

@@ -202,12 +202,17 @@ def test_resume_falls_back_on_a_corrupt_checkpoint(reference, caplog):
 
 
 def test_resume_refuses_another_case_and_a_missing_checkpoint(reference, capsys):
-    """A checkpoint of another case (other seed) and a folder without checkpoints: exit 2."""
+    """A checkpoint of another case (other seed and mass flow) and a folder without
+    checkpoints: exit 2, naming every key that differs with both values."""
     cache = reference["root"] / "cache"
     other = [*OVERRIDES, "run.seed=7"]
-    assert main([*cli_args(other, reference["out"], cache), "--resume"]) == 2
+    changed = [*other, 'particles.mass_flow_rate="0.4 g/s"']
+    assert main([*cli_args(changed, reference["out"], cache), "--resume"]) == 2
     err = capsys.readouterr().err
-    assert "cannot resume" in err and "written for case" in err and "fingerprint" in err
+    assert "cannot resume" in err and "written with other settings" in err
+    assert "particles.mass_flow_rate: '0.5 g/s' in the checkpoint, '0.4 g/s' now" in err
+    assert "run.seed: 12345 in the checkpoint, 7 now" in err
+    assert "run.end_time" not in err.split("A resume may")[0]
     # end_time and [output] may change: same fingerprint
     longer = [*OVERRIDES, 'run.end_time="8 us"', 'output.every="2 us"']
     assert resume_fingerprint(load_case(None, longer)) == resume_fingerprint(

@@ -41,8 +41,7 @@ class OutputSection(Section):
     keep_checkpoints: int = integer(3, "number of most recent checkpoints kept", ge=1, le=1000)
     gas_checkpoint_every: int = integer(
         500,
-        "iterations of the steady gas solve between its checkpoints (resumed by --resume); "
-        "0: none",
+        "iterations of the steady gas solve between its checkpoints (resumed by --resume); 0: none",
         ge=0,
         le=10_000_000,
     )
