@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
-from aajet.cli._case import add_case_arguments, case_from_args
+from aajet.cli._case import add_case_arguments, case_from_args, case_label, print_config_error
+from aajet.config import ConfigError
 from aajet.mesh.core import Mesh
 from aajet.mesh.factory import build_mesh
 from aajet.mesh.quality import quality_report
@@ -88,6 +89,12 @@ def _print_summary(stats: dict[str, Any], label: str) -> None:
 def run(args: argparse.Namespace) -> int:
     """Build, check and write the mesh; 0 on success, 1 on a write failure, 2 on bad input."""
     case = case_from_args(args)
+    from aajet.study.preflight import mesh_size_problems
+
+    problems = mesh_size_problems(case)  # refuse a mesh that cannot fit in memory
+    if problems:
+        print_config_error(ConfigError.combine(problems), case_label(args))
+        return EXIT_INVALID_INPUT
     section = case.mesh
     generator = getattr(section, "generator", "cylindrical_nozzle")
     t0 = time.perf_counter()

@@ -50,7 +50,7 @@ from aajet.study.blowup import blowup_check
 from aajet.study.gas_outputs import write_gas_outputs
 from aajet.study.interrupts import RunInterrupted, last_signal, sigterm_as_interrupt
 from aajet.study.preflight import preflight
-from aajet.study.results import write_results
+from aajet.study.results import write_results, write_stage_summary
 from aajet.study.steady_checkpoints import steady_gas_checkpointed
 from aajet.study.threads import numba_threads
 
@@ -380,9 +380,13 @@ def run_case(
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)
         if restart is None:
-            gas, gas_info = steady_gas_checkpointed(
-                case, mesh, out, cache, max_gas_iterations, progress, resume=resume
-            )
+            try:
+                gas, gas_info = steady_gas_checkpointed(
+                    case, mesh, out, cache, max_gas_iterations, progress, resume=resume
+                )
+            except RunInterrupted as stop:
+                write_stage_summary(out, case, "interrupted", "gas_steady_state", str(stop))
+                raise
             write_gas_outputs(gas, case, out, gas_info)
         else:
             from aajet.gas import GasModel, GasParams

@@ -81,7 +81,10 @@ def choked_air_mass_flow(case: Case) -> float:
     return area * flux
 
 
-def _mesh_size(case: Case) -> list[ConfigError]:
+def mesh_size_problems(case: Case) -> list[ConfigError]:
+    """The mesh-size check alone: the built-in mesher's cell count and the memory of a run."""
+    if case.mesh.imported:
+        return []
     mesh = case.mesh
     try:
         estimate = estimate_mesh_from_config(mesh)
@@ -302,7 +305,7 @@ def preflight_problems(case: Case) -> list[ConfigError]:
         mesh, mesh_errors = _imported_mesh(case)
         errors += mesh_errors
     else:
-        errors += _mesh_size(case)
+        errors += mesh_size_problems(case)
     errors += _model_parameters(case)
     if case.particles.mass_flow_rate > 0.0 and (mesh is not None or not case.mesh.imported):
         errors += _injection(case, _patches(case, mesh))

@@ -140,3 +140,28 @@ def write_results(
     write_report(out / "report.md", summary, figures, title=f"aajet run: {case.case.name}")
     write_summary_json(stats_dir / "summary.json", summary)  # last: every output is written
     return summary
+
+
+def write_stage_summary(out: Path, case: Case, status: str, stage: str, message: str) -> Path:
+    """``statistics/summary.json`` of a run stopped before its coupled run had statistics.
+
+    Parameters
+    ----------
+    out : the run folder.
+    case : the case.
+    status : ``"interrupted"`` or ``"failed"``.
+    stage : where it stopped, e.g. ``"gas_steady_state"``.
+    message : what was saved and how to continue.
+    """
+    from aajet.io import write_json
+    from aajet.post.summary import SCHEMA_VERSION
+
+    summary = {
+        "schema_version": SCHEMA_VERSION,
+        "status": status,
+        "stage": stage,
+        "message": message,
+        "simulated_time_s": 0.0,
+        "run": {"case": case.case.name, "status": status, "stage": stage},
+    }
+    return write_json(Path(out) / "statistics" / "summary.json", summary)

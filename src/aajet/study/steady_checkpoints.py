@@ -35,6 +35,7 @@ from aajet.io import CheckpointManager
 from aajet.io.checkpoint import CheckpointError
 from aajet.io.run_folder import GAS_CHECKPOINT_FOLDER
 from aajet.mesh import Mesh
+from aajet.study.checkpointing import GAS_LAGGED
 from aajet.study.gas_stage import gas_cache_key, gas_ready, gas_summary, steady_gas
 from aajet.study.interrupts import DeferredInterrupt, RunInterrupted
 
@@ -80,8 +81,18 @@ def _restore(model: GasModel, out: Path, key: str) -> bool:
     if np.asarray(data["gas"]["q"]).shape != model.q.shape:
         raise CheckpointError(f"gas checkpoint {path} does not match the mesh of this case")
     model.set_state(data["gas"])
+    for name, value in data.get("gas_lagged", {}).items():
+        target = getattr(model, name, None)
+        if isinstance(target, np.ndarray) and target.shape == np.shape(value):
+            target[...] = value
     logger.info("steady gas resumed from %s at iteration %d", path, model.iteration)
     return True
+
+
+def _lagged(model: GasModel) -> dict[str, np.ndarray]:
+    """Work arrays the next iteration reads before recomputing them (see GAS_LAGGED)."""
+    return {name: np.asarray(getattr(model, name)).copy() for name in GAS_LAGGED
+            if hasattr(model, name)}  # fmt: skip
 
 
 def solve_gas_checkpointed(
@@ -137,8 +148,9 @@ def solve_gas_checkpointed(
     def write_checkpoint() -> Path | None:
         if manager is None:
             return None
-        path = manager.write({"gas": model.get_state(), "aajet_version": __version__},
-                             time=0.0, step=int(model.iteration), case_name=case.name,
+        state = {"gas": model.get_state(), "gas_lagged": _lagged(model),
+                 "aajet_version": __version__}  # fmt: skip
+        path = manager.write(state, time=0.0, step=int(model.iteration), case_name=case.name,
                              fingerprint=key)  # fmt: skip
         last["checkpoint"] = int(model.iteration)
         return path
