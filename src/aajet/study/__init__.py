@@ -5,13 +5,11 @@ Sits at the top of the library (with ``sweep``), above simulation, io, post and 
 
 from aajet.study.gas_stage import gas_cache_key, gas_ready, solve_gas, steady_gas
 from aajet.study.pipeline import run_case
-from aajet.study.preflight import preflight
 from aajet.study.sweep_case import run_sweep_case
 
 __all__ = [
     "gas_cache_key",
     "gas_ready",
-    "preflight",
     "run_case",
     "run_sweep_case",
     "solve_gas",

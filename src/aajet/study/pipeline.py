@@ -286,6 +286,19 @@ class _RunCheckpoints:
                        "--resume --out %s'", path, self.manager.directory.parent)  # fmt: skip
 
 
+def _fixed_step_note(case: Case, model: Any) -> str:
+    """What to say about a fixed gas time step above the gas stability limit, if one is set."""
+    fixed = case.run.gas_time_step
+    if fixed is None or case.coupling.gas_stepping != "time_accurate":
+        return ""
+    limit = float(model.gas.stable_time_step())
+    if not fixed > limit:
+        return ""
+    return (f"run.gas_time_step = {fixed:.3g} s is fixed and above the gas stability limit at "
+            f"the start ({limit:.3g} s at gas.cfl = {case.gas.cfl:g}): use \"auto\" or a "
+            "smaller step")  # fmt: skip
+
+
 def _health_check(every: int, checkpoints: _RunCheckpoints | None = None):
     """Check of the state every ``every`` steps; keeps the last good state in memory."""
 
@@ -475,6 +488,7 @@ def run_case(
             defer_interrupt=True,
         )  # fmt: skip
         sim.step_count = step_count
+        step_note = _fixed_step_note(case, model)
         if restart is None or step_count == 0:
             health_check(model)  # the initial state
         checkpoints.remember(sim)
@@ -516,6 +530,8 @@ def run_case(
                 clock = checkpoints.last_good["clock"]
                 error.note = (f"checkpoint of the last good state (t = {clock['time']:.6e} s, "
                               f"step {clock['step']}): {checkpoints.last_written}")  # fmt: skip
+            if step_note and "gas" in error.quantity:
+                error.note = f"{error.note}; {step_note}" if error.note else step_note
             raise error
         return summary
     finally:

@@ -44,9 +44,11 @@ from aajet.mesh.estimate import (
 logger = logging.getLogger(__name__)
 
 #: A fixed gas time step of the time-accurate gas is refused above this multiple of
-#: :func:`cfl_time_step_estimate` (the estimate is rough; a moderate excess is only warned
-#: about when the run starts, and a blow-up is caught at the step it happens).
-CFL_REFUSAL_FACTOR = 2.0
+#: :func:`cfl_time_step_estimate`. On the quickstart mesh family the estimate is about 1.8
+#: times the solver's own limit at CFL 1 (63 ns against 35 ns for 70 µm cells); 60 ns still
+#: runs there, 80 ns blows up within a dozen steps. A smaller excess is warned about when the
+#: run starts, and a blow-up is caught at the step it happens.
+CFL_REFUSAL_FACTOR = 1.0
 
 
 def cfl_time_step_estimate(case: Case, smallest_cell: float) -> float:
@@ -288,10 +290,13 @@ def _model_parameters(case: Case) -> list[ConfigError]:
 
 
 def smallest_cell_size(case: Case, mesh: Any = None) -> float | None:
-    """Smallest cell size of the case's mesh [m]: the smallest target size of a built-in mesh,
-    the cube root of the smallest cell volume of an imported one (None if not read)."""
+    """Smallest cell size of the case's mesh [m]: for a built-in mesh the smallest target size,
+    shrunk by the narrowest to widest bore diameter (the O-grid cross-section scales with the
+    bore radius); for an imported one the cube root of the smallest cell volume (None if not
+    read)."""
     if not case.mesh.imported:
-        return float(min(case.mesh.cell_size))
+        m = case.mesh
+        return float(min(m.cell_size)) * float(m.min_nozzle_diameter / m.max_nozzle_diameter)
     if mesh is None or mesh.n_cells == 0:
         return None
     return float(mesh.cell_volumes.min()) ** (1.0 / 3.0)

@@ -185,3 +185,29 @@ def test_format_quantity_round_trips_exactly(unit, dimension):
         value = generator.uniform(0.0, 1.0) * 10.0 ** generator.randint(-9, 9)
         text = format_quantity(value, unit)
         assert parse_quantity(text, dimension) == value, text
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"),
+    [
+        ("1e999999999 Pa", "number out of range"),
+        ("1e-999999999 Pa", "number out of range"),
+        ("1 mPa^1000000000", "unit exponent 1000000000"),
+        ("1 Pa^-13", "unit exponent -13"),
+        ("1 Pa" + " " * 300, "longer than 200 characters"),
+        ("1e308 GPa", "number out of range"),
+    ],
+)
+def test_work_is_bounded_before_exact_arithmetic(text, reason):
+    """Inputs that once hung the parser (exact powers of huge numbers) fail at once."""
+    import time
+
+    start = time.perf_counter()
+    with pytest.raises(UnitError, match=reason):
+        parse_quantity(text, PRESSURE)
+    assert time.perf_counter() - start < 0.1
+
+
+def test_twelfth_powers_still_parse():
+    twelfth = LENGTH.__class__("length^12", (0, 12, 0, 0), "m^12")
+    assert parse_quantity("1 mm^12", twelfth) == pytest.approx(1e-36, rel=1e-12)
