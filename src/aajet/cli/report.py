@@ -51,6 +51,12 @@ def run(args: argparse.Namespace) -> int:
     except (FileNotFoundError, ValueError, ConfigError) as error:
         print(f"aajet report: {error}", file=sys.stderr)
         return EXIT_INVALID_INPUT
+    for record in runs:  # a stopped run is reported, but never as if it had finished
+        status = record.summary.get("status", "completed")
+        if status != "completed":
+            print(f"aajet report: note: {record.path} has status {status!r}: its statistics "
+                  f"cover {record.summary.get('simulated_time_s', 0.0) * 1e3:.4g} ms "
+                  "simulated", file=sys.stderr)  # fmt: skip
     out = Path(args.out) if args.out else Path(args.runs[0]).resolve().parent / "comparison"
     try:
         result = write_comparison(runs, out)

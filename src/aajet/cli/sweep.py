@@ -76,20 +76,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _dry_run(spec) -> int:
-    from aajet.sweep import FAILED_FILE, read_summary, runner_problem
+    from aajet.sweep import runner_problem
+    from aajet.sweep.outcome import earlier_status
 
     keys = ", ".join(spec.parameter_keys)
     print(f"{spec.name}: valid, {len(spec.cases)} cases ({spec.mode} over {keys})")
     print(f"  base case: {spec.base}; output: {spec.output}")
     problem = runner_problem(spec.runner)
     print(f"  runner: {spec.runner}" + (f" (not importable here: {problem})" if problem else ""))
+    labels = {"completed": "finished", "none": "to run", "killed": "stopped, to resume"}
     for sc in spec.cases:
-        if read_summary(sc.out_dir) is not None:
-            state = "finished"
-        elif (sc.out_dir / FAILED_FILE).is_file():
-            state = "failed"
-        else:
-            state = "to run"
+        status = earlier_status(sc)
+        state = labels.get(status, status)
+        if status in ("interrupted", "incomplete"):
+            state += ", to resume"
+        elif status == "failed":
+            state += ", to run again"
         values = ", ".join(f"{k} = {v!r}" for k, v in sc.parameters)
         print(f"  {sc.name}: {values}; gas {sc.gas_key}; {state}")
     return EXIT_OK
