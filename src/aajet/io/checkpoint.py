@@ -9,19 +9,20 @@ File ``checkpoint_<step:09d>.h5``::
 
 Writing: the file is composed in memory (HDF5's ``core`` driver, nothing touches the disk),
 followed by a 96-byte trailer holding the SHA-256 of its bytes and their count
-(:data:`TRAILER_MAGIC`). Those bytes go to a hidden temporary file in the checkpoint folder with
-plain writes, which is ``fsync``-ed, renamed over the final name (``os.replace``, atomic) and the
-folder ``fsync``-ed; so a crash or kill at any moment leaves either the previous set of
-checkpoints or the new one, never a partial file under a checkpoint name, and a full disk ends
-the write with :class:`CheckpointWriteError` (naming the file; the temporary file removed, the
-earlier checkpoints kept) rather than inside the HDF5 library. Then the oldest files beyond
-``keep_last`` are deleted.
+(:mod:`aajet.io.checkpoint_file`). Those bytes go to a hidden temporary file in the checkpoint
+folder with plain writes, which is ``fsync``-ed, renamed over the final name (``os.replace``,
+atomic) and the folder ``fsync``-ed; so a crash or kill at any moment leaves either the
+previous set of checkpoints or the new one, never a partial file under a checkpoint name, and a
+full disk ends the write with :class:`CheckpointWriteError` (naming the file; the temporary
+file removed, the earlier checkpoints kept) rather than inside the HDF5 library. Then the
+oldest files beyond ``keep_last`` are deleted.
 
 Reading back: a file is read whole and its trailer checked before the HDF5 library sees it, so
 any changed, missing or added byte (a truncation, a flipped bit in the data or in the HDF5
 metadata) is refused in the time it takes to hash the file, and a damaged file can never make
 the HDF5 library loop. A file without the trailer (written by an earlier aajet) is first opened
-and checked in a child process that is stopped after :func:`legacy_parse_timeout` seconds.
+and checked in a child process that is stopped after
+:func:`~aajet.io.checkpoint_file.legacy_parse_timeout` seconds.
 Then the ``complete`` marker, the header and every dataset's CRC-32 are checked.
 :meth:`CheckpointManager.latest_valid` takes the newest file that passes and falls back to
 older ones with a warning; :func:`validate_compatible` refuses a checkpoint of another case or
@@ -35,26 +36,32 @@ import dataclasses
 import datetime
 import errno
 import hashlib
-import io
 import logging
 import os
 import re
 import shutil
-import subprocess
-import sys
 import tempfile
-import uuid
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import h5py
 
 from aajet import __version__
-from aajet.io.hdf5_tree import read_tree, write_tree
+from aajet.io.checkpoint_file import (
+    CheckpointError,
+    file_image,
+    open_verified,
+    trailer,
+    write_all,
+)
+from aajet.io.hdf5_tree import read_tree
 from aajet.mesh.io.atomic import OutputWriteError
 
 logger = logging.getLogger(__name__)
+
+#: Free space kept on the disk beyond a checkpoint's size before it is written [bytes].
+FREE_SPACE_MARGIN = 16_000_000
 
 FORMAT_VERSION = 1
 """Version of the checkpoint layout; raise it when the stored state changes meaning."""
@@ -62,143 +69,11 @@ FORMAT_VERSION = 1
 _FILE = re.compile(r"checkpoint_(\d{9})\.h5")
 
 
-#: Start of the trailer after the HDF5 bytes: ``\\nAAJET-SHA256 <64 hex> <16 digits>\\n``.
-TRAILER_MAGIC = b"\nAAJET-SHA256 "
-TRAILER_SIZE = len(TRAILER_MAGIC) + 64 + 1 + 16 + 1
-
-#: The low-level write of checkpoint bytes (``os.write``; replaced by fault-injection tests).
-_write = os.write
-
-#: Free space kept on the disk beyond a checkpoint's size before it is written [bytes].
-FREE_SPACE_MARGIN = 16_000_000
-
-
-class CheckpointError(Exception):
-    """A checkpoint that cannot be read, is incomplete or corrupt, or belongs to another run."""
-
-
 class CheckpointWriteError(OutputWriteError):
     """A checkpoint could not be written (disk full, no permission); the earlier ones are kept."""
 
     def __str__(self) -> str:
         return f"checkpoint not written: {super().__str__()}; the earlier checkpoints are kept"
-
-
-def _trailer(body: bytes) -> bytes:
-    digest = hashlib.sha256(body).hexdigest().encode("ascii")
-    return TRAILER_MAGIC + digest + b" " + b"%016d" % len(body) + b"\n"
-
-
-def _verified_body(path: Path, data: bytes) -> bytes | None:
-    """The HDF5 bytes of a checkpoint file whose trailer matches them; None without a trailer.
-
-    Raises
-    ------
-    CheckpointError
-        If the file has a trailer (or its remains) that does not match its content.
-    """
-    tail = data[-TRAILER_SIZE:]
-    if not tail.startswith(TRAILER_MAGIC):
-        if TRAILER_MAGIC in data[-4 * TRAILER_SIZE :]:
-            raise CheckpointError(
-                f"checkpoint {path} is unreadable or corrupt: its checksum trailer is damaged"
-            )
-        return None
-    body = data[:-TRAILER_SIZE]
-    try:
-        size = int(tail[len(TRAILER_MAGIC) + 65 : -1])
-    except ValueError:
-        size = -1
-    if size != len(body):
-        raise CheckpointError(
-            f"checkpoint {path} is unreadable or corrupt: {len(body)} bytes before its trailer, "
-            f"{size} written (truncated or extended)"
-        )
-    if _trailer(body) != tail:
-        raise CheckpointError(
-            f"checkpoint {path} is unreadable or corrupt: checksum mismatch of the whole file "
-            "(SHA-256): bytes changed after it was written"
-        )
-    return body
-
-
-def legacy_parse_timeout(size: int) -> float:
-    """Seconds allowed to a child process that opens and checks a checkpoint without trailer.
-
-    10 s plus 1 s per 20 MB: far more than a sound file needs, a bound for a damaged one.
-    """
-    return 10.0 + size / 20e6
-
-
-_LEGACY_CHECK = """
-import sys
-from aajet.io import checkpoint
-from aajet.io.checkpoint import CheckpointError, CheckpointManager
-checkpoint._PARSE_IN_PROCESS = True
-path, verify, required = sys.argv[1], sys.argv[2] == "1", sys.argv[3:]
-try:
-    CheckpointManager._check_file(path, required, verify)
-except CheckpointError as err:
-    print(err)
-    sys.exit(3)
-"""
-
-#: True in the child process that checks a file without trailer (it parses it itself).
-_PARSE_IN_PROCESS = False
-
-#: Files without trailer already checked in a child process: (path, size, mtime) → problem.
-_LEGACY_CHECKED: dict[tuple[str, int, int], str | None] = {}
-
-
-def _check_legacy(path: Path, required: Sequence[str], verify: bool) -> None:
-    """Open and check a checkpoint without trailer in a child process with a time limit."""
-    stat = path.stat()
-    key = (str(path.resolve()), stat.st_size, stat.st_mtime_ns)
-    if key not in _LEGACY_CHECKED:
-        timeout = legacy_parse_timeout(stat.st_size)
-        command = [sys.executable, "-c", _LEGACY_CHECK, str(path), "1" if verify else "0",
-                   *required]  # fmt: skip
-        try:
-            done = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
-        except subprocess.TimeoutExpired:
-            problem = (
-                f"checkpoint {path} is unreadable or corrupt: not parsed within {timeout:.0f} s "
-                "(damaged HDF5 metadata)"
-            )
-        else:
-            if done.returncode == 0:
-                problem = None
-            elif done.returncode == 3:
-                problem = done.stdout.strip() or f"checkpoint {path} is unreadable or corrupt"
-            else:
-                last = (done.stderr.strip().splitlines() or ["no message"])[-1]
-                problem = f"checkpoint {path} is unreadable or corrupt: {last}"
-        _LEGACY_CHECKED[key] = problem
-    problem = _LEGACY_CHECKED[key]
-    if problem is not None:
-        raise CheckpointError(problem)
-
-
-@contextlib.contextmanager
-def _open_verified(path: Path, required: Sequence[str], verify: bool) -> Iterator[h5py.File]:
-    """The checkpoint file opened for reading after its bytes are verified (module docstring)."""
-    try:
-        data = path.read_bytes()
-    except OSError as err:
-        raise CheckpointError(f"checkpoint {path} cannot be read: {err.strerror}") from err
-    body = _verified_body(path, data)
-    if body is None:
-        if not _PARSE_IN_PROCESS:
-            _check_legacy(path, required, verify)
-        source: Any = path
-    else:
-        source = io.BytesIO(body)
-    try:
-        f = h5py.File(source, "r")
-    except Exception as err:  # h5py raises OSError, KeyError, ValueError, RuntimeError
-        raise CheckpointError(f"checkpoint {path} is unreadable or corrupt: {err}") from err
-    with f:
-        yield f
 
 
 @dataclasses.dataclass(frozen=True)
@@ -371,8 +246,8 @@ class CheckpointManager:
             attrs["case_name"] = case_name
         if fingerprint is not None:
             attrs["fingerprint"] = fingerprint
-        body = _file_image(state, attrs)
-        data = body + _trailer(body)
+        body = file_image(state, attrs)
+        data = body + trailer(body)
         self._write_bytes(final, data)
         logger.info("wrote checkpoint %s (t = %r s, step %d)", final, float(time), int(step))
         self._prune(int(step))
@@ -405,7 +280,7 @@ class CheckpointManager:
             )
             tmp = Path(tmp_name)
             try:
-                _write_all(fd, data)
+                write_all(fd, data)
                 os.fsync(fd)
             finally:
                 os.close(fd)
@@ -452,7 +327,7 @@ class CheckpointManager:
     ) -> CheckpointHeader:
         path = Path(path)
         try:
-            with _open_verified(path, required, verify) as f:
+            with open_verified(path, required, verify) as f:
                 header = CheckpointManager._check_header(path, f, required)
                 read_tree(f["state"], verify=verify)
         except CheckpointError:
@@ -499,7 +374,7 @@ class CheckpointManager:
         """Return the header of a checkpoint without reading its state."""
         path = Path(path)
         try:
-            with _open_verified(path, self.required, self.verify_checksums) as f:
+            with open_verified(path, self.required, self.verify_checksums) as f:
                 return self._check_open(path, f)
         except CheckpointError:
             raise
@@ -516,7 +391,7 @@ class CheckpointManager:
         """
         path = Path(path)
         try:
-            with _open_verified(path, self.required, self.verify_checksums) as f:
+            with open_verified(path, self.required, self.verify_checksums) as f:
                 self._check_open(path, f)
                 state = read_tree(f["state"], verify=self.verify_checksums)
         except CheckpointError:
@@ -525,26 +400,6 @@ class CheckpointManager:
             raise CheckpointError(f"checkpoint {path} is unreadable or corrupt: {err}") from err
         logger.info("read checkpoint %s", path)
         return state
-
-
-def _file_image(state: Mapping[str, Any], attrs: Mapping[str, Any]) -> bytes:
-    """The bytes of an HDF5 checkpoint file of ``state``, composed in memory."""
-    name = f"aajet-checkpoint-{uuid.uuid4().hex}.h5"
-    with h5py.File(name, "w", driver="core", backing_store=False, track_order=True) as f:
-        for key, value in attrs.items():
-            f.attrs[key] = value
-        write_tree(f.create_group("state", track_order=True), state)
-        f.flush()
-        f.attrs["complete"] = True  # last: a file without it was never finished
-        f.flush()
-        return bytes(f.id.get_file_image())
-
-
-def _write_all(fd: int, data: bytes) -> None:
-    view = memoryview(data)
-    while view:
-        written = _write(fd, view)
-        view = view[written:]
 
 
 def _str_or_none(value: Any) -> str | None:

@@ -81,3 +81,30 @@ def blowup_check(sim: Any) -> None:
                 f"non-finite particle {name}",
                 f"particle id {int(state.ids[i])} at {_point(state.position[i])} m",
             )
+
+
+def fixed_step_note(case: Any, gas: Any) -> str:
+    """What to add to a gas failure when a fixed gas step above the gas stability limit is set.
+
+    Parameters
+    ----------
+    case : aajet.config.Case
+        The case (``run.gas_time_step``, ``coupling.gas_stepping``, ``gas.cfl``).
+    gas : aajet.gas.GasModel
+        The gas at the start of the coupled run.
+
+    Returns
+    -------
+    str
+        The note, or ``""`` when the step is automatic, the gas pseudo-steady, or the fixed step
+        within the limit.
+    """
+    fixed = case.run.gas_time_step
+    if fixed is None or case.coupling.gas_stepping != "time_accurate":
+        return ""
+    limit = float(gas.stable_time_step())
+    if not fixed > limit:
+        return ""
+    return (f"run.gas_time_step = {fixed:.3g} s is fixed and above the gas stability limit at "
+            f"the start ({limit:.3g} s at gas.cfl = {case.gas.cfl:g}): use \"auto\" or a "
+            "smaller step")  # fmt: skip

@@ -46,7 +46,7 @@ from aajet.io.run_folder import prepare_run_folder
 from aajet.mesh import build_mesh
 from aajet.simulation import Schedule, Simulation, SimulationError
 from aajet.study import checkpointing
-from aajet.study.blowup import blowup_check
+from aajet.study.blowup import blowup_check, fixed_step_note
 from aajet.study.gas_outputs import write_gas_outputs
 from aajet.study.interrupts import RunInterrupted, last_signal, sigterm_as_interrupt
 from aajet.study.preflight import preflight
@@ -286,19 +286,6 @@ class _RunCheckpoints:
                        "--resume --out %s'", path, self.manager.directory.parent)  # fmt: skip
 
 
-def _fixed_step_note(case: Case, model: Any) -> str:
-    """What to say about a fixed gas time step above the gas stability limit, if one is set."""
-    fixed = case.run.gas_time_step
-    if fixed is None or case.coupling.gas_stepping != "time_accurate":
-        return ""
-    limit = float(model.gas.stable_time_step())
-    if not fixed > limit:
-        return ""
-    return (f"run.gas_time_step = {fixed:.3g} s is fixed and above the gas stability limit at "
-            f"the start ({limit:.3g} s at gas.cfl = {case.gas.cfl:g}): use \"auto\" or a "
-            "smaller step")  # fmt: skip
-
-
 def _health_check(every: int, checkpoints: _RunCheckpoints | None = None):
     """Check of the state every ``every`` steps; keeps the last good state in memory."""
 
@@ -488,7 +475,7 @@ def run_case(
             defer_interrupt=True,
         )  # fmt: skip
         sim.step_count = step_count
-        step_note = _fixed_step_note(case, model)
+        step_note = fixed_step_note(case, model.gas)
         if restart is None or step_count == 0:
             health_check(model)  # the initial state
         checkpoints.remember(sim)

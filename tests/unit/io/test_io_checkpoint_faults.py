@@ -12,7 +12,7 @@ import h5py
 import numpy as np
 import pytest
 
-from aajet.io import CheckpointManager, checkpoint
+from aajet.io import CheckpointManager, checkpoint, checkpoint_file
 from aajet.io.checkpoint import CheckpointError, CheckpointWriteError
 
 STATE = {
@@ -80,7 +80,8 @@ def test_bit_flip_in_the_hdf5_metadata_is_refused_within_seconds(tmp_path, caplo
 def test_damaged_trailer_is_refused(tmp_path, caplog):
     manager, older, newest = _two_checkpoints(tmp_path)
     size = newest.stat().st_size
-    _flip(newest, size - checkpoint.TRAILER_SIZE + len(checkpoint.TRAILER_MAGIC) + 5)  # digest
+    digest = size - checkpoint_file.TRAILER_SIZE + len(checkpoint_file.TRAILER_MAGIC)
+    _flip(newest, digest + 5)
     assert "checksum mismatch" in _falls_back(manager, older, newest, caplog)
 
 
@@ -95,16 +96,16 @@ def test_flipped_magic_word_leaves_an_intact_file_read_as_one_without_trailer(tm
     """Without its magic word the trailer is not recognised; the HDF5 bytes are intact and
     pass the bounded check in a child process."""
     manager, older, newest = _two_checkpoints(tmp_path)
-    _flip(newest, newest.stat().st_size - checkpoint.TRAILER_SIZE + 3)
-    checkpoint._LEGACY_CHECKED.clear()
+    _flip(newest, newest.stat().st_size - checkpoint_file.TRAILER_SIZE + 3)
+    checkpoint_file._LEGACY_CHECKED.clear()
     assert manager.latest_valid() == newest
 
 
 def _legacy(path) -> None:
     """Strip the trailer: a checkpoint as written before it existed."""
     data = path.read_bytes()
-    assert data[-checkpoint.TRAILER_SIZE :].startswith(checkpoint.TRAILER_MAGIC)
-    path.write_bytes(data[: -checkpoint.TRAILER_SIZE])
+    assert data[-checkpoint_file.TRAILER_SIZE :].startswith(checkpoint_file.TRAILER_MAGIC)
+    path.write_bytes(data[: -checkpoint_file.TRAILER_SIZE])
 
 
 def test_checkpoint_without_trailer_is_still_read(tmp_path):
@@ -121,12 +122,12 @@ def test_checkpoint_without_trailer_that_hangs_the_parser_is_refused(tmp_path, c
     manager, older, newest = _two_checkpoints(tmp_path)
     _legacy(older)
     _legacy(newest)
-    checkpoint._LEGACY_CHECKED.clear()
-    monkeypatch.setattr(checkpoint, "legacy_parse_timeout", lambda size: 0.001)
+    checkpoint_file._LEGACY_CHECKED.clear()
+    monkeypatch.setattr(checkpoint_file, "legacy_parse_timeout", lambda size: 0.001)
     with caplog.at_level(logging.WARNING, logger="aajet.io.checkpoint"):
         assert manager.latest_valid() is None
     assert "not parsed within" in caplog.text
-    checkpoint._LEGACY_CHECKED.clear()
+    checkpoint_file._LEGACY_CHECKED.clear()
     monkeypatch.undo()
     assert manager.latest_valid() == newest
 
@@ -136,19 +137,19 @@ def test_checkpoint_without_trailer_and_a_metadata_flip_never_hangs(tmp_path, of
     manager, older, newest = _two_checkpoints(tmp_path)
     _legacy(newest)
     _flip(newest, offset, bit=2)
-    checkpoint._LEGACY_CHECKED.clear()
+    checkpoint_file._LEGACY_CHECKED.clear()
     start = time.perf_counter()
     try:
         manager.validate(newest)
     except CheckpointError as err:
         assert newest.name in str(err)
-    bound = checkpoint.legacy_parse_timeout(newest.stat().st_size) + 5.0
+    bound = checkpoint_file.legacy_parse_timeout(newest.stat().st_size) + 5.0
     assert time.perf_counter() - start < bound
 
 
 def test_disk_full_during_the_write_names_the_file_and_keeps_the_earlier(tmp_path, monkeypatch):
     manager, older, newest = _two_checkpoints(tmp_path)
-    real = checkpoint._write
+    real = checkpoint_file._write
     calls = {"n": 0}
 
     def full(fd, data):
@@ -157,7 +158,7 @@ def test_disk_full_during_the_write_names_the_file_and_keeps_the_earlier(tmp_pat
             raise OSError(errno.ENOSPC, "No space left on device")
         return real(fd, data[: len(data) // 3])  # a first part reaches the disk
 
-    monkeypatch.setattr(checkpoint, "_write", full)
+    monkeypatch.setattr(checkpoint_file, "_write", full)
     with pytest.raises(CheckpointWriteError) as info:
         manager.write(STATE, 3e-6, 3)
     message = str(info.value)

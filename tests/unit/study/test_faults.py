@@ -24,7 +24,7 @@ import pytest
 from aajet.cli import main
 from aajet.config import load_case
 from aajet.coupling import CoupledModel
-from aajet.io import CheckpointManager, checkpoint, log_file
+from aajet.io import CheckpointManager, checkpoint, checkpoint_file, log_file
 from aajet.simulation import SimulationError
 from aajet.study import pipeline, run_case
 
@@ -77,14 +77,14 @@ def test_disk_full_at_a_checkpoint(tmp_path, cache, monkeypatch, capsys):
     free, --resume continues from step 100 and completes."""
     out = tmp_path / "run"
     real_bytes = CheckpointManager._write_bytes
-    real_write, real_log = checkpoint._write, log_file._write
+    real_write, real_log = checkpoint_file._write, log_file._write
 
     def disk_full(fd, data):
         raise OSError(errno.ENOSPC, "No space left on device")
 
     def write_bytes(self, final, data):
         if final.name == "checkpoint_000000150.h5":  # from here on the disk is full
-            monkeypatch.setattr(checkpoint, "_write", disk_full)
+            monkeypatch.setattr(checkpoint_file, "_write", disk_full)
             monkeypatch.setattr(log_file, "_write", lambda fd, data: real_log(fd, data[:9])
                                 or disk_full(fd, data))  # fmt: skip
         return real_bytes(self, final, data)
@@ -100,7 +100,7 @@ def test_disk_full_at_a_checkpoint(tmp_path, cache, monkeypatch, capsys):
     assert_log_intact(out)
     manager = CheckpointManager(out / "checkpoints")
     assert manager.latest_valid() == out / "checkpoints" / "checkpoint_000000100.h5"
-    monkeypatch.setattr(checkpoint, "_write", real_write)
+    monkeypatch.setattr(checkpoint_file, "_write", real_write)
     monkeypatch.setattr(log_file, "_write", real_log)
     monkeypatch.setattr(CheckpointManager, "_write_bytes", real_bytes)
     assert main([*cli_args(out, cache), "--resume"]) == 0
