@@ -475,7 +475,6 @@ def run_case(
             defer_interrupt=True,
         )  # fmt: skip
         sim.step_count = step_count
-        step_note = fixed_step_note(case, model.gas)
         if restart is None or step_count == 0:
             health_check(model)  # the initial state
         checkpoints.remember(sim)
@@ -517,6 +516,7 @@ def run_case(
                 clock = checkpoints.last_good["clock"]
                 error.note = (f"checkpoint of the last good state (t = {clock['time']:.6e} s, "
                               f"step {clock['step']}): {checkpoints.last_written}")  # fmt: skip
+            step_note = fixed_step_note(case, model.gas)  # the gas holds the last good state
             if step_note and "gas" in error.quantity:
                 error.note = f"{error.note}; {step_note}" if error.note else step_note
             raise error
