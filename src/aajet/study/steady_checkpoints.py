@@ -210,7 +210,10 @@ def steady_gas_checkpointed(
     (GasModel, dict)
         The model at the steady state and its summary (``from_cache`` tells which).
     """
+    folder = Path(out) / GAS_CHECKPOINT_FOLDER
     if cache_dir is not None and gas_ready(case, Path(cache_dir)):
+        if folder.is_dir():  # solved meanwhile (another run of the same gas): not needed
+            shutil.rmtree(folder)
         return steady_gas(case, mesh, cache_dir, max_iterations, progress)
     model, summary = solve_gas_checkpointed(case, mesh, out, max_iterations, progress, resume)
     key = gas_cache_key(case)
@@ -222,7 +225,6 @@ def steady_gas_checkpointed(
             time=0.0, step=int(summary["iterations"]), case_name=case.name, fingerprint=key,
         )  # fmt: skip
         logger.info("steady gas state cached under %s", manager.directory)
-        folder = Path(out) / GAS_CHECKPOINT_FOLDER
         if folder.is_dir():
             shutil.rmtree(folder)
     return model, summary

@@ -62,7 +62,7 @@ def summary_of(out):
     return json.loads((out / "statistics" / "summary.json").read_text())
 
 
-def test_sigterm_in_the_coupled_run_saves_everything_and_resumes(tmp_path):
+def test_sigterm_in_the_coupled_run_saves_everything_and_resumes(tmp_path, capsys):
     out, cache = tmp_path / "run", tmp_path / "cache"
     child = start(run_args(out, cache, [*OVERRIDES, 'run.end_time="60 us"'], 60))
     try:
@@ -87,6 +87,9 @@ def test_sigterm_in_the_coupled_run_saves_everything_and_resumes(tmp_path):
     # a new run into the folder is refused, and says which option to use
     again = run_args(out, cache, [*OVERRIDES, 'run.end_time="60 us"'], 60)
     assert main(again) == 2
+    refused = capsys.readouterr().err
+    assert f"--out = '{out}'" in refused and "checkpoint(s) of a coupled run" in refused
+    assert "--resume to continue that run, --overwrite to delete" in refused
     # --resume continues (to a nearer end time) and completes
     end = f'run.end_time="{(stopped + 1e-6) * 1e6:.3f} us"'
     assert main([*run_args(out, cache, [*OVERRIDES, end], 60), "--resume"]) == 0
