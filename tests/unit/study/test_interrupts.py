@@ -176,3 +176,28 @@ def test_deferred_interrupt_waits_for_the_loop_then_a_second_signal_stops_at_onc
             os.kill(os.getpid(), signal.SIGINT)
             time.sleep(1.0)
     assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
+
+
+def test_a_kill_in_the_steady_gas_loses_at_most_the_iterations_since_its_last_checkpoint(
+    tmp_path,
+):
+    """SIGKILL cannot be caught: the periodic gas checkpoints bound the loss, and --resume
+    continues from the newest one rather than from iteration 0."""
+    out, cache = tmp_path / "run", tmp_path / "cache"
+    slow = [*OVERRIDES, 'run.end_time="2 us"', "output.gas_checkpoint_every=40",
+            "gas.steady_mass_flow_change=0", "gas.steady_tolerance=1e-12"]  # fmt: skip
+    child = start(run_args(out, cache, slow, 100_000))
+    gas = out / "checkpoints" / "gas_steady"
+    try:
+        wait_for(gas / "checkpoint_000000120.h5", child)
+        child.kill()
+        child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == -signal.SIGKILL
+    newest = max(int(p.name[11:20]) for p in gas.glob("checkpoint_*.h5"))
+    assert newest >= 120
+    assert main([*run_args(out, cache, slow, newest + 20), "--resume"]) == 0
+    state = summary_of(out)["gas_steady_state"]
+    assert state["resumed_from_iteration"] == newest and state["iterations"] == newest + 20
