@@ -34,3 +34,19 @@ def test_operating_grid_values():
         assert case.particles.mass_flow_rate == pytest.approx(m, rel=1e-12)
     twin = load_case("zhu2021_baseline_unresolved")
     assert (twin.coupling.method, twin.coupling.kernel) == ("unresolved", "host_cell")
+
+
+def test_cases_lists_the_bundled_sweeps(capsys):
+    """``aajet cases`` names the sweeps too, with their base case and number of cases."""
+    from aajet.sweep.spec import bundled_sweep_names, load_sweep
+
+    assert main(["cases", "--json"]) == 0
+    sweeps = {row["name"]: row for row in json.loads(capsys.readouterr().out)["sweeps"]}
+    assert set(sweeps) == set(bundled_sweep_names())
+    grid = sweeps["zhu2021_operating_grid"]
+    assert (grid["base"], grid["cases"]) == ("zhu2021_baseline", 9)
+    assert load_sweep(grid["path"]).name == "zhu2021_operating_grid"
+    assert main(["cases"]) == 0
+    text = capsys.readouterr().out
+    assert "Sweeps" in text
+    assert "quickstart_operating_grid" in text and "9 cases, base quickstart" in text
