@@ -15,6 +15,7 @@ import importlib
 import logging
 import os
 import pkgutil
+import shlex
 import sys
 from collections.abc import Sequence
 
@@ -51,6 +52,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``aajet`` console script; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    #: the command line as given, recorded by the commands that write a run folder
+    args.command_line = shlex.join(["aajet", *(sys.argv[1:] if argv is None else argv)])
     level = (logging.WARNING, logging.INFO, logging.DEBUG)[min(args.verbose, 2)]
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
     # the run log (log.txt) lowers the aajet logger to INFO; the terminal keeps its own level

@@ -1,4 +1,9 @@
-"""``aajet check [CASE] [--set KEY=VALUE ...]``: validate a case without running it."""
+"""``aajet check [CASE] [--set KEY=VALUE ...]``: validate a case without running it.
+
+A valid case gets a one-line summary, the number of mesh cells (the mesh is built, which takes
+a second or less on the paper mesh, or read for an imported mesh) and an estimate of the run
+time (:mod:`aajet.study.estimate`).
+"""
 
 from __future__ import annotations
 
@@ -15,14 +20,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "check",
         help="validate a case file without running it",
         description="Validate a case (file, bundled name or the default) and its --set "
-        "overrides; print a summary, or every problem found (exit status 2).",
+        "overrides; print a summary, the mesh cell count and an estimate of the run time, or "
+        "every problem found (exit status 2).",
     )
     add_case_arguments(parser)
+    parser.add_argument(
+        "--gas-cache", metavar="DIR", default=None,
+        help="gas cache to look in for the estimate (default: <output folder>/../.gas_cache)",
+    )  # fmt: skip
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Print ``CASE: valid`` and a one-line summary (0), or every problem (2)."""
+    """Print ``CASE: valid``, a summary, the mesh size and a run-time estimate (0), or every
+    problem (2)."""
     label = case_label(args)
     try:
         case = load_case(args.case, args.overrides)
@@ -31,4 +42,21 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_INVALID_INPUT
     print(f"{label}: valid")
     print(f"  {case.name}: {case.summary()}")
+    from pathlib import Path
+
+    from aajet.mesh import build_mesh
+    from aajet.study.estimate import estimate_run_time, estimate_text
+    from aajet.study.gas_stage import gas_ready
+    from aajet.study.kernels import kernels_compiled
+
+    try:
+        mesh = build_mesh(case.mesh)
+    except (ValueError, OSError) as error:
+        print(f"  mesh: cannot be built: {error}")
+        return EXIT_INVALID_INPUT
+    print(f"  mesh: {mesh.n_cells:,} cells, {mesh.n_faces:,} faces ({mesh.name})")
+    cache = Path(args.gas_cache) if args.gas_cache else case.output_directory.parent / ".gas_cache"
+    estimate = estimate_run_time(case, mesh.n_cells, gas_cached=gas_ready(case, cache),
+                                 kernels_cached=kernels_compiled() is not False)  # fmt: skip
+    print(f"  run time: {estimate_text(estimate)}")
     return EXIT_OK

@@ -10,6 +10,15 @@ output directory) ``fields/gas_steady.vtu`` + ``fields/gas.pvd``, ``statistics/
 gas_centerline.csv``, ``statistics/gas_exit_profile.csv``, ``statistics/gas_summary.json`` and
 ``case.resolved.toml``.
 
+With ``--from RUN_DIR``: start the coupled run of the case at t = 0 from the final state (gas
+and particles) of another run folder, e.g. to change the abrasive mass flow rate of a developed
+jet (same mesh and gas settings; :mod:`aajet.study.from_run`).
+
+Before any work a banner names the case, the output folder, the gas source (cache hit or miss)
+and whether the Numba kernels are compiled first; then the mesh size and the end of the gas
+stage (criterion met, iterations). With ``--no-progress`` there are no bars, and every row of
+``statistics/monitor.csv`` is printed as one line instead.
+
 With ``--resume``: continue the coupled run of the case in DIR from its newest valid checkpoint
 (``DIR/checkpoints/``, written every ``output.checkpoint_every`` of simulated time, on a
 failure and on Ctrl-C); the results equal those of an uninterrupted run. ``run.end_time`` and
@@ -69,6 +78,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--resume", action="store_true",
         help="continue the coupled run in DIR from its newest valid checkpoint",
     )  # fmt: skip
+    parser.add_argument(
+        "--from", dest="from_run", metavar="RUN_DIR", default=None,
+        help="start at t = 0 from the final state (gas and particles) of the run in RUN_DIR "
+        "(same mesh and gas settings)",
+    )  # fmt: skip
     parser.set_defaults(func=run)
 
 
@@ -83,6 +97,10 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and args.gas_only:
         print("aajet run: --resume continues a coupled run; not with --gas-only", file=sys.stderr)
         return EXIT_INVALID_INPUT
+    if args.from_run and (args.resume or args.gas_only):
+        other = "--resume" if args.resume else "--gas-only"
+        print(f"aajet run: --from starts a new coupled run; not with {other}", file=sys.stderr)
+        return EXIT_INVALID_INPUT
     try:
         if args.gas_only:
             summary = run_gas_only(case, out, args.max_iterations, progress=progress)
@@ -91,14 +109,17 @@ def run(args: argparse.Namespace) -> int:
             from aajet.study import run_case
 
             summary = run_case(
-                case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume
-            )
+                case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume,
+                from_run=args.from_run, reporter=_Printer(monitor_lines=not progress),
+                command=getattr(args, "command_line", None),
+            )  # fmt: skip
             _print_run_summary(summary, out)
     except SimulationError as error:
         print(f"aajet run: the run failed: {error}; outputs so far are in {out}", file=sys.stderr)
         return EXIT_FAILURE
     except CheckpointError as error:
-        print(f"aajet run: cannot resume: {error}", file=sys.stderr)
+        what = "cannot start from that run" if args.from_run else "cannot resume"
+        print(f"aajet run: {what}: {error}", file=sys.stderr)
         return EXIT_INVALID_INPUT
     except KeyboardInterrupt as error:
         text = str(error) or f"interrupted; continue with 'aajet run CASE --resume --out {out}'"
@@ -108,6 +129,27 @@ def run(args: argparse.Namespace) -> int:
         print(f"aajet run: {error}", file=sys.stderr)
         return EXIT_FAILURE
     return EXIT_OK
+
+
+class _Printer:
+    """Prints what the run reports: banner, mesh and gas lines, monitor rows (if asked)."""
+
+    def __init__(self, monitor_lines: bool) -> None:
+        self.monitor_lines = monitor_lines
+
+    def __call__(self, event: str, data: Any) -> None:
+        if event == "banner":
+            text = "\n".join(data.lines())
+        elif event == "monitor":
+            if not self.monitor_lines:
+                return
+            from aajet.study.monitor import monitor_line
+
+            text = "  " + monitor_line(data)
+        else:
+            text = data.get("text", "")
+        if text:
+            print(text, flush=True)
 
 
 def run_gas_only(

@@ -86,13 +86,13 @@ def write_csv(
 
 
 def _parse_column(cells: list[str]) -> np.ndarray:
-    """Integers → int64, else numbers → float64, else strings."""
+    """Integers → int64, else numbers → float64 (empty cells → NaN), else strings."""
     try:
         return np.array([int(c) for c in cells], dtype=np.int64)
     except (ValueError, OverflowError):
         pass
     try:
-        return np.array([float(c) for c in cells], dtype=np.float64)
+        return np.array([float(c) if c.strip() else np.nan for c in cells], dtype=np.float64)
     except ValueError:
         return np.array(cells, dtype=str)
 
@@ -109,8 +109,8 @@ def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
     -------
     dict name → 1-D array
         Columns in file order: int64 if every cell is an integer, float64 if every cell is a
-        number (``nan``/``inf`` included), otherwise str. An empty table gives float64 columns
-        of length 0. Booleans come back as int64 0/1.
+        number or empty (``nan``/``inf`` included; an empty cell is NaN), otherwise str. An
+        empty table gives float64 columns of length 0. Booleans come back as int64 0/1.
     """
     with open(path, encoding="utf-8", newline="") as fh:
         lines = [line for line in fh if not line.startswith("#")]

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aajet.post.centreline import centreline_radius
 from aajet.post.crossings import STATISTICS_START
 
 logger = logging.getLogger(__name__)
@@ -55,6 +56,9 @@ class AxialProfile:
         L [m] (the exit, marked in figures; NaN if unknown).
     statistics_start : float
         [s].
+    axis_velocity_std : (m,) ndarray
+        Standard deviation (ddof = 1) of u_z of the near-axis samples [m/s] (NaN below two
+        samples; all NaN when read from an ``axial.csv`` written before the column existed).
     """
 
     edges: np.ndarray
@@ -69,6 +73,23 @@ class AxialProfile:
     snapshots: int
     nozzle_length: float
     statistics_start: float
+    axis_velocity_std: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.axis_velocity_std is None:
+            object.__setattr__(self, "axis_velocity_std", np.full(self.count.shape, np.nan))
+
+    @property
+    def axial_velocity_sem(self) -> np.ndarray:
+        """Standard error of the bin means of u_z, std/√n [m/s] (samples taken as independent)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return self.axial_velocity_std / np.sqrt(self.count)
+
+    @property
+    def axis_velocity_sem(self) -> np.ndarray:
+        """Standard error of the near-axis bin means of u_z [m/s]."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return self.axis_velocity_std / np.sqrt(self.axis_count)
 
     @property
     def centres(self) -> np.ndarray:
@@ -112,6 +133,15 @@ def _bin_mean(idx: np.ndarray, values: np.ndarray, m: int) -> tuple[np.ndarray, 
     return count, np.where(count > 0, mean, np.nan)
 
 
+def _bin_std(
+    idx: np.ndarray, values: np.ndarray, mean: np.ndarray, count: np.ndarray, m: int
+) -> np.ndarray:
+    """Per-bin sample standard deviation (ddof = 1), NaN below two samples."""
+    dev2 = np.bincount(idx, weights=(values - np.nan_to_num(mean)[idx]) ** 2, minlength=m)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 1, np.sqrt(dev2 / np.maximum(count - 1, 1)), np.nan)
+
+
 def axial_profile(
     snapshots: Iterable[Mapping],
     z_max: float,
@@ -134,7 +164,7 @@ def axial_profile(
     z_max : float
         End of the binned range, normally L + L_j [m].
     nozzle_radius : float
-        R [m] (default axis radius R/2).
+        R [m] (default axis radius R/4, :mod:`aajet.post.centreline`).
     nozzle_length : float
         L [m], stored for the figures.
     z_min, width, edges
@@ -142,7 +172,7 @@ def axial_profile(
     statistics_start : float
         Snapshots before this time are skipped [s].
     axis_radius : float, optional
-        Radius of the near-axis average [m]; default R/2.
+        Radius of the near-axis (centreline) average [m]; default R/4.
     """
     e = axial_edges(z_min, z_max, width) if edges is None else np.asarray(edges, dtype=float)
     used, pool = _pool(snapshots, statistics_start)
@@ -152,14 +182,13 @@ def axial_profile(
     keep = (idx >= 0) & (idx < m)
     idx, vel, drag, pos = idx[keep], vel[keep], drag[keep], pos[keep]
     count, u_mean = _bin_mean(idx, vel[:, 2], m)
-    dev2 = np.bincount(idx, weights=(vel[:, 2] - np.nan_to_num(u_mean)[idx]) ** 2, minlength=m)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u_std = np.where(count > 1, np.sqrt(dev2 / np.maximum(count - 1, 1)), np.nan)
+    u_std = _bin_std(idx, vel[:, 2], u_mean, count, m)
     _, f_mag = _bin_mean(idx, np.linalg.norm(drag, axis=1), m)  # |F_d|
     _, f_z = _bin_mean(idx, drag[:, 2], m)
-    ra = 0.5 * nozzle_radius if axis_radius is None else float(axis_radius)
+    ra = centreline_radius(nozzle_radius) if axis_radius is None else float(axis_radius)
     near = np.hypot(pos[:, 0] - axis_xy[0], pos[:, 1] - axis_xy[1]) < ra
     a_count, a_mean = _bin_mean(idx[near], vel[near, 2], m)
+    a_std = _bin_std(idx[near], vel[near, 2], a_mean, a_count, m)
     if used == 0:
         logger.warning("axial profile: no snapshot at or after %.3g s", statistics_start)
     logger.info("axial profile: %d snapshots, %d particle samples", used, int(count.sum()))
@@ -176,4 +205,5 @@ def axial_profile(
         snapshots=used,
         nozzle_length=float(nozzle_length),
         statistics_start=float(statistics_start),
+        axis_velocity_std=a_std,
     )

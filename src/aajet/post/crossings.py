@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aajet.post import centreline
 from aajet.post.radial import (
     BinnedStatistic,
     Concentration,
@@ -39,8 +40,9 @@ logger = logging.getLogger(__name__)
 
 #: Default start of the statistics window [s] (spec §7).
 STATISTICS_START = 0.3e-3
-#: Default radius, as a fraction of R, inside which the centreline velocity is averaged.
-CENTRELINE_FRACTION = 0.1
+#: Radius, as a fraction of R, inside which the centreline velocity is averaged
+#: (:mod:`aajet.post.centreline`).
+CENTRELINE_FRACTION = centreline.CENTRELINE_FRACTION
 
 
 @dataclass(frozen=True)
@@ -163,6 +165,8 @@ class PlaneStatistics:
     regions : RegionShares
     mean_axial_velocity : float
         Mean u_z over all crossings kept [m/s].
+    mean_axial_velocity_sem : float
+        Its standard error std (ddof = 1) / √n [m/s] (NaN below two crossings).
     centerline_axial_velocity : float
         Mean u_z of the crossings with r′ < ``centerline_radius`` [m/s] (NaN if none).
     centerline_axial_velocity_sem : float
@@ -195,6 +199,7 @@ class PlaneStatistics:
     centerline_radius: float
     centerline_count: int
     turbophoresis: Turbophoresis | None
+    mean_axial_velocity_sem: float = math.nan
 
     @property
     def bins(self) -> RadialBins:
@@ -249,7 +254,7 @@ def plane_statistics(
     gas_centerline_exit_velocity : float, optional
         U_g,c [m/s]; without it no G* is computed.
     centerline_radius : float, optional
-        Default 0.1 R.
+        Default R/4 (:mod:`aajet.post.centreline`).
     forward_only, first_only, axis_xy
         See :func:`select_crossings`.
 
@@ -314,4 +319,7 @@ def plane_statistics(
         centerline_radius=float(rc),
         centerline_count=n_inner,
         turbophoresis=tur,
+        mean_axial_velocity_sem=(
+            float(uz.std(ddof=1) / math.sqrt(sel.count)) if sel.count > 1 else math.nan
+        ),
     )

@@ -10,7 +10,8 @@ this is linear interpolation between the two layers, volume-weighted inside each
 centred exactly on the plane takes the whole weight). The weighted means per radial bin of u_z,
 |u|, the Mach number |u|/a (a = √(γ p/ρ), or √(γ R T) when T is given), k and ε follow, and the
 gas centreline exit velocity U_g,c (Eq. 21) is the weighted mean u_z of the cells nearest the
-axis (r′ < 0.1 R, widened to the innermost cell ring if none lies inside).
+axis (r′ < R/4, the centreline of :mod:`aajet.post.centreline`, widened to the innermost cell
+ring if none lies inside).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aajet.post.centreline import centreline_radius
 from aajet.post.radial import RadialBins, radial_bins, radial_coordinate
 
 logger = logging.getLogger(__name__)
@@ -132,7 +134,8 @@ def gas_exit_profile(
     layer_spacing : float, optional
         Δz [m]; default :func:`bracketing_layer_spacing`.
     centerline_radius : float, optional
-        Default 0.1 R.
+        Radius of the U_g,c average [m]; default R/4 (:mod:`aajet.post.centreline`), at
+        least the cells nearest to the axis.
     gamma, gas_constant : float
         γ [–], R [J/(kg K)].
     """
@@ -172,9 +175,11 @@ def gas_exit_profile(
         for name, f in fields.items():
             s = np.bincount(idx[inb], weights=w[inb] * f[inb], minlength=m)
             means[name] = np.where(wsum > 0.0, s / wsum, np.nan)  # Σ w f / Σ w
-    rc = 0.1 * nozzle_radius if centerline_radius is None else float(centerline_radius)
+    rc = centreline_radius(nozzle_radius)
+    if centerline_radius is not None:
+        rc = float(centerline_radius)
     if r.size:
-        near = r <= max(rc, float(r.min()) * (1.0 + 1e-6))
+        near = (r < rc) | (r <= float(r.min()) * (1.0 + 1e-6))
         u_gc = float(np.sum(w[near] * u[near, 2]) / np.sum(w[near]))
     else:
         logger.warning("gas exit profile: no cell near z = %g m", plane_z)

@@ -174,6 +174,10 @@ class EvenPolynomialFit:
         RMS of the sample residuals [u].
     samples : int
         Number of samples fitted.
+    value_at_axis_sem : float
+        Standard error of a_0 [u]: √(s² (DᵀD)⁻¹₀₀), s² = Σ residual² / (n − p), D the design
+        matrix, p the number of coefficients (ordinary least squares with independent samples;
+        NaN with n ≤ p).
     """
 
     degree: int
@@ -181,6 +185,7 @@ class EvenPolynomialFit:
     powers: tuple[int, ...]
     rms_residual: float
     samples: int
+    value_at_axis_sem: float = math.nan
 
     def __call__(self, r: np.ndarray | float) -> np.ndarray:
         """The fitted curve at radii r [m]."""
@@ -225,8 +230,17 @@ def fit_even_polynomial(
     design = np.vander(xi2, len(powers), increasing=True)  # columns 1, ξ², ξ⁴, …
     coef_xi, *_ = np.linalg.lstsq(design, v, rcond=None)
     coef = coef_xi / scale ** np.array(powers, dtype=np.float64)  # a_k = b_k / ℓ^(2k)
-    rms = float(np.sqrt(np.mean((design @ coef_xi - v) ** 2)))
-    return EvenPolynomialFit(degree, coef, powers, rms, n)
+    residual = design @ coef_xi - v
+    rms = float(np.sqrt(np.mean(residual**2)))
+    a0_sem = math.nan
+    p = len(powers)
+    if n > p:
+        s2 = float(residual @ residual) / (n - p)  # s² = RSS / (n − p)
+        try:
+            a0_sem = math.sqrt(s2 * float(np.linalg.inv(design.T @ design)[0, 0]))
+        except np.linalg.LinAlgError:
+            a0_sem = math.nan
+    return EvenPolynomialFit(degree, coef, powers, rms, n, a0_sem)
 
 
 @dataclass(frozen=True)
@@ -247,6 +261,9 @@ class Concentration:
         Σ pdf_i A_i = 1 (NaN if N = 0).
     duration : float
         Sampling window Δt [s].
+    pdf_sem : (m,) ndarray
+        Binomial standard error of the pdf, √(f_i (1 − f_i) / N) / A_i with f_i = n_i / N
+        [1/m²] (NaN if N = 0).
     """
 
     bins: RadialBins
@@ -255,6 +272,11 @@ class Concentration:
     flux_sem: np.ndarray
     pdf: np.ndarray
     duration: float
+    pdf_sem: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.pdf_sem is None:
+            object.__setattr__(self, "pdf_sem", np.full(self.bins.size, np.nan))
 
 
 def concentration(r: np.ndarray, bins: RadialBins, duration: float) -> Concentration:
@@ -277,7 +299,11 @@ def concentration(r: np.ndarray, bins: RadialBins, duration: float) -> Concentra
     flux_sem = np.sqrt(count) / (duration * area)
     total = int(count.sum())
     pdf = count / (total * area) if total > 0 else np.full(bins.size, np.nan)
-    return Concentration(bins, count, flux, flux_sem, pdf, float(duration))
+    pdf_sem = np.full(bins.size, np.nan)
+    if total > 0:
+        f = count / total
+        pdf_sem = np.sqrt(f * (1.0 - f) / total) / area  # √(f (1 − f)/N) / A_i
+    return Concentration(bins, count, flux, flux_sem, pdf, float(duration), pdf_sem)
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,7 @@ import numpy as np
 
 from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post.axial import AxialProfile
+from aajet.post.centreline import CENTRELINE_DEFINITION
 from aajet.post.crossings import PlaneStatistics
 from aajet.post.gas_profiles import GasExitProfile
 
@@ -50,6 +51,9 @@ PLANE_KEYS = (
 )
 PLANE_UNITS = {
     "mean_axial_velocity": "m/s",
+    "mean_axial_velocity_sem": "m/s",
+    "centerline_axial_velocity_fit_sem": "m/s",
+    "gstar_max_sem": "1/m",
     "centerline_axial_velocity": "m/s",
     "centerline_axial_velocity_sem": "m/s",
     "centerline_axial_velocity_fit": "m/s",
@@ -92,16 +96,20 @@ def plane_summary(stats: PlaneStatistics) -> dict[str, Any]:
         "crossings_discarded_direction": sel.discarded_direction,
         "crossings_discarded_repeat": sel.discarded_repeat,
         "mean_axial_velocity": stats.mean_axial_velocity,
+        "mean_axial_velocity_sem": stats.mean_axial_velocity_sem,
         "centerline_axial_velocity": stats.centerline_axial_velocity,
         "centerline_axial_velocity_sem": stats.centerline_axial_velocity_sem,
         "centerline_axial_velocity_fit": stats.centerline_axial_velocity_fit,
+        "centerline_axial_velocity_fit_sem": fit.value_at_axis_sem,
         "centerline_radius_m": stats.centerline_radius,
+        "centerline_definition": CENTRELINE_DEFINITION,
         "centerline_crossings": stats.centerline_count,
         "region_shares": reg.fraction,
         "region_shares_sem": reg.fraction_sem,
         "region_counts": reg.count,
         "region_edges_m": reg.edges,
         "gstar_max": None,
+        "gstar_max_sem": None,
         "r_at_gstar_max_m": None,
         "gas_centerline_exit_velocity": None,
         "velocity_fit": {
@@ -122,18 +130,58 @@ def plane_summary(stats: PlaneStatistics) -> dict[str, Any]:
         z = tur.zones
         out.update(
             gstar_max=tur.gstar_max,
+            gstar_max_sem=tur.gstar_max_sem,
             r_at_gstar_max_m=tur.r_at_gstar_max,
             gas_centerline_exit_velocity=tur.gas_centerline_exit_velocity,
             gstar_zones={
                 "edges_m": z.edges,
                 "mean_gstar_per_m": z.mean_gstar,
+                "mean_gstar_sem_per_m": z.mean_gstar_sem,
                 "inner_small": z.inner_small,
                 "middle_positive": z.middle_positive,
                 "outer_negative": z.outer_negative,
                 "matches_paper": z.matches_paper,
+                "not_evaluable": dict(z.not_evaluable or {}),
             },
         )
+    out["not_evaluable"] = not_evaluable_reasons(stats)
     return json_ready(out)
+
+
+def not_evaluable_reasons(stats: PlaneStatistics) -> dict[str, str]:
+    """Why each statistic of a plane that has no value could not be evaluated.
+
+    Returns
+    -------
+    dict
+        Summary key → reason, for the keys whose value is NaN / null.
+    """
+    sel = stats.selection
+    start_ms = f"{stats.statistics_start * 1e3:.3g} ms"
+    core = f"{CENTRELINE_DEFINITION} = {stats.centerline_radius * 1e3:.3g} mm"
+    reasons: dict[str, str] = {}
+    if sel.count == 0:
+        none = (f"no crossing of this plane after the statistics start t = {start_ms} "
+                f"({sel.total} recorded, {sel.discarded_transient} before it)")  # fmt: skip
+        for key in ("mean_axial_velocity", "region_shares", "centerline_axial_velocity_fit"):
+            reasons[key] = none
+    elif sel.count == 1:
+        reasons["mean_axial_velocity_sem"] = "one crossing: no standard error"
+    if sel.count and stats.centerline_count == 0:
+        reasons["centerline_axial_velocity"] = f"no crossing with {core} after t = {start_ms}"
+    elif stats.centerline_count == 1:
+        reasons["centerline_axial_velocity_sem"] = f"one crossing with {core}: no standard error"
+    if sel.count and not math.isfinite(stats.centerline_axial_velocity_fit):
+        reasons["centerline_axial_velocity_fit"] = (
+            f"{sel.count} crossings, fewer than the {len(stats.fit.powers)} fit coefficients"
+        )
+    tur = stats.turbophoresis
+    if tur is None:
+        reasons["gstar_max"] = "no gas centreline exit velocity U_g,c to normalise u′ with"
+    elif not math.isfinite(tur.gstar_max):
+        reasons["gstar_max"] = ("no two neighbouring radial bins with ≥ 2 crossings each "
+                                "(u′ needs two crossings per bin, G* two bins)")  # fmt: skip
+    return reasons
 
 
 def axial_summary(profile: AxialProfile) -> dict[str, Any]:

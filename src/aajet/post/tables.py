@@ -36,6 +36,7 @@ def plane_columns(stats: PlaneStatistics) -> dict[str, np.ndarray]:
         "number_flux_per_m2_per_s": c.flux,
         "number_flux_sem_per_m2_per_s": c.flux_sem,
         "area_pdf_per_m2": c.pdf,
+        "area_pdf_sem_per_m2": c.pdf_sem,
     }
     t = stats.turbophoresis
     nan = np.full(b.size, np.nan)
@@ -43,6 +44,8 @@ def plane_columns(stats: PlaneStatistics) -> dict[str, np.ndarray]:
     cols["u_r_rms_m_per_s"] = nan if t is None else t.radial_velocity_rms
     cols["u_r_rms_over_U_gc"] = nan if t is None else t.normalised_rms
     cols["gstar_per_m"] = nan if t is None else t.gstar
+    cols["u_r_rms_over_U_gc_sem"] = nan if t is None else t.normalised_rms_sem
+    cols["gstar_sem_per_m"] = nan if t is None else t.gstar_sem
     return cols
 
 
@@ -85,6 +88,7 @@ def write_axial_csv(path: str | os.PathLike, profile: AxialProfile) -> Path:
             "drag_z_mean_N": profile.drag_axial_mean,
             "axis_count": profile.axis_count,
             "axis_u_z_mean_m_per_s": profile.axis_velocity_mean,
+            "axis_u_z_std_m_per_s": profile.axis_velocity_std,
         },
     )
 
@@ -158,4 +162,8 @@ def read_axial_csv(
         snapshots=int(snapshots),
         nozzle_length=float(nozzle_length),
         statistics_start=float(statistics_start),
+        axis_velocity_std=(
+            np.asarray(cols["axis_u_z_std_m_per_s"], dtype=float)
+            if "axis_u_z_std_m_per_s" in cols else None
+        ),
     )

@@ -32,6 +32,7 @@ from aajet.io.csv_table import write_csv
 from aajet.io.json_file import read_json, write_json
 from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post import AxialProfile, centreline_comparison_figure, read_axial_csv
+from aajet.post.centreline import centreline_radius
 from aajet.post.figure_style import save_figure
 from aajet.post.report import markdown_table
 from aajet.theory import CentrelineVelocity, centreline_from_case, theory_inputs
@@ -126,7 +127,7 @@ def read_run(path: str | Path) -> RunRecord:
     radius = 0.5 * float(case.mesh.nozzle_diameter)
     axial = read_axial_csv(
         path / "statistics" / "axial.csv",
-        axis_radius=float(axial_info.get("axis_radius_m") or 0.5 * radius),
+        axis_radius=float(axial_info.get("axis_radius_m") or centreline_radius(radius)),
         snapshots=int(axial_info.get("snapshots") or 0),
         nozzle_length=float(case.mesh.nozzle_length),
         statistics_start=float(case.run.statistics_start),

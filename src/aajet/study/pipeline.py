@@ -1,19 +1,23 @@
 """The AAJ study of one case: mesh → steady gas → coupled transient → statistics → report.
 
-:func:`run_case` is what ``aajet run`` and the sweep workers call. It writes the run folder of
-DESIGN.md ("Outputs of a run"): ``case.resolved.toml``, ``log.txt``, gas and particle VTK
-series, ``statistics/*.csv`` and ``summary.json``, ``figures/*.png`` and ``report.md``.
+:func:`run_case` is what ``aajet run`` and the sweep workers call. It writes the run folder
+described in docs/user_guide.md ("The outputs of a run"): ``case.resolved.toml``, ``log.txt``,
+gas and particle VTK series, ``statistics/*.csv``, ``monitor.csv``, ``sessions.json`` and
+``summary.json``, ``figures/*.png`` and ``report.md``.
 
 The coupled transient is driven by :class:`aajet.simulation.Simulation` with these callbacks:
 particle snapshots every ``output.every`` (axial statistics, ``particles/*.vtp``), gas fields
-every ``output.fields_every`` and a progress bar; the exit and free-jet planes are recorded by
-the DEM plane recorders.
+every ``output.fields_every``, a monitor row every ``output.every``
+(:mod:`aajet.study.monitor`) and a progress bar (:mod:`aajet.study.progress`); the exit and
+free-jet planes are recorded by the DEM plane recorders. What the run knows before it starts
+goes to the reporter first (:mod:`aajet.study.banner`).
 """
 
 from __future__ import annotations
 
 import json
 import logging
+import shlex
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -36,8 +40,13 @@ from aajet.io import (
 from aajet.mesh import build_mesh
 from aajet.simulation import Schedule, Simulation, SimulationError
 from aajet.study import checkpointing
+from aajet.study.banner import gas_line, mesh_line, run_banner
+from aajet.study.from_run import apply_initial_state, read_initial_state
 from aajet.study.gas_outputs import write_gas_outputs
 from aajet.study.gas_stage import steady_gas
+from aajet.study.kernels import compile_gas_kernels
+from aajet.study.monitor import Reporter, RunMonitor, RunSessions
+from aajet.study.progress import CoupledProgress
 from aajet.study.results import write_results
 
 logger = logging.getLogger(__name__)
@@ -45,34 +54,6 @@ logger = logging.getLogger(__name__)
 #: The free-jet recorder sits this many axial cells upstream of the outlet, so every particle
 #: is recorded before the outlet removes it.
 FREE_JET_PLANE_OFFSET_CELLS = 0.5
-
-
-class _Progress:
-    """tqdm bar over simulated time [µs] with particle counts; silent when disabled."""
-
-    def __init__(self, end_time: float, enabled: bool) -> None:
-        self.bar = None
-        if enabled:
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=round(end_time * 1e6, 3), desc="coupled run", unit="µs",
-                            file=sys.stderr, bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} µs "
-                            "[{elapsed}<{remaining}] {postfix}")  # fmt: skip
-
-    def __call__(self, sim: Simulation) -> None:
-        if self.bar is None:
-            return
-        model = sim.model
-        self.bar.n = round(sim.time * 1e6, 3)
-        self.bar.set_postfix(
-            particles=model.particles.n, injected=model.particles.n_injected,
-            exited=model.particles.n_removed, refresh=False,
-        )  # fmt: skip
-        self.bar.refresh()
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
 
 
 #: Health checks (and the in-memory copy of the last good state) every this many steps.
@@ -271,6 +252,10 @@ def run_case(
     max_gas_iterations: int | None = None,
     resume: bool = False,
     checks: Sequence[Callable[[Simulation], None]] = (),
+    *,
+    from_run: Path | str | None = None,
+    reporter: Reporter | None = None,
+    command: str | None = None,
 ) -> dict[str, Any]:
     """Run the AAJ study of ``case`` into ``out_dir``; return the summary dictionary.
 
@@ -294,6 +279,16 @@ def run_case(
     checks : sequence of callable
         Extra checks called after every coupled step, before the health check (monitoring,
         tests); they may raise :class:`SimulationError` or ``KeyboardInterrupt``.
+    from_run : path, optional
+        Start at t = 0 from the final state (gas and particles) of the run in this folder
+        instead of the steady gas (:mod:`aajet.study.from_run`; same mesh and gas settings).
+    reporter : callable, optional
+        Called as ``reporter(event, data)`` with ``("banner", RunBanner)`` before any work,
+        ``("line", {"text": ...})`` for the mesh size and the end of the gas stage, and
+        ``("monitor", row)`` for every row of ``monitor.csv`` (the CLI prints them).
+    command : str, optional
+        The command recorded in ``sessions.json`` and the report (default: this process's
+        command line).
 
     Returns
     -------
@@ -308,7 +303,8 @@ def run_case(
     KeyboardInterrupt
         On Ctrl-C, after a checkpoint is written (resume with ``resume=True``).
     aajet.io.checkpoint.CheckpointError
-        With ``resume``: no valid checkpoint, or one of another case.
+        With ``resume``: no valid checkpoint, or one of another case; with ``from_run``: no
+        valid checkpoint there, or other mesh or gas settings.
     """
     t_start = time.perf_counter()
     out = Path(out_dir) if out_dir is not None else Path(case.output_directory)
@@ -317,24 +313,47 @@ def run_case(
     restart: dict[str, Any] | None = None
     if resume:
         _, restart = checkpointing.find_resume_checkpoint(out, case, case.output.keep_checkpoints)
+    initial = None
+    if from_run is not None:
+        if resume:
+            raise ValueError("from_run starts a new run; it cannot be combined with resume")
+        initial = read_initial_state(from_run, case)
     run_dir = RunDirectory(out)
     run_dir.write_resolved_case(f"# aajet {__version__}\n" + case_toml)
     handler = attach_log_file(out)
     cache = Path(gas_cache_dir) if gas_cache_dir is not None else out.parent / ".gas_cache"
-    progress_bar: _Progress | None = None
+    progress_bar: CoupledProgress | None = None
+    sessions = RunSessions(out, resumed=restart is not None, t0=t_start,
+                           command=command or shlex.join(["aajet", *sys.argv[1:]]))  # fmt: skip
+
+    def report(event: str, data: Any) -> None:
+        text = "\n".join(data.lines()) if event == "banner" else data.get("text")
+        if text and event != "monitor":  # monitor rows are logged by the monitor
+            logger.info("%s", text.strip())
+        if reporter is not None:
+            reporter(event, data)
+
     try:
-        logger.info("aajet %s: case %s into %s%s", __version__, case.case.name, out,
-                    " (resumed)" if restart else "")  # fmt: skip
+        restart_at = float(restart["clock"]["time"]) if restart is not None else None
+        banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial)
+        report("banner", banner)
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)
-        if restart is None:
+        report("line", {"text": mesh_line(mesh)})
+        if restart is None and initial is None:
+            if banner.compiles and not banner.gas_cache_hit:
+                compile_gas_kernels(case, mesh)  # so that the gas bar times iterations only
             gas, gas_info = steady_gas(case, mesh, cache, max_gas_iterations, progress)
+            report("line", {"text": gas_line(gas_info)})
             write_gas_outputs(gas, case, out, gas_info)
         else:
             from aajet.gas import GasModel, GasParams
 
             gas = GasModel(mesh, GasParams.from_config(case))
-            gas_info = json.loads(str(restart["gas_info"]))
+            if restart is not None:
+                gas_info = json.loads(str(restart["gas_info"]))
+            else:
+                gas_info = dict(initial.gas_info)
         model = CoupledModel.from_case(case, mesh, gas)
         length = float(case.mesh.nozzle_length)
         jet_length = float(case.mesh.free_jet_length)
@@ -360,6 +379,7 @@ def run_case(
                 interval=sim_every if sim_every > 0.0 else None,
                 wall_interval=wall_every if wall_every > 0.0 else None,
                 start=sim_every,
+                at_end=True,  # the final state, which `aajet run --from` starts from
             )
         step_count = 0
         restart_time: float | None = None
@@ -369,6 +389,9 @@ def run_case(
             restart_time = float(model.time)
             logger.info("resumed at t = %.6e s (step %d, %d snapshots)",
                         restart_time, step_count, len(snapshots))  # fmt: skip
+        carried = None
+        if initial is not None:
+            carried = apply_initial_state(model, initial)
         checkpoints = _RunCheckpoints(out, case, model, schedules, snapshots, case_toml,
                                       fingerprint, gas_info)  # fmt: skip
         callbacks: list[tuple[Schedule, Any]] = []
@@ -382,6 +405,7 @@ def run_case(
                 "velocity": p.state.velocity[:n].copy(),
                 "drag_force": np.asarray(model.particle_fluid_force[:n]).copy(),
                 "diameter": p.state.diameter[:n].copy(),
+                "id": np.asarray(p.state.ids[:n], dtype=np.int64).copy(),
             })  # fmt: skip
 
         callbacks.append((schedules["sample"], sample))
@@ -392,7 +416,7 @@ def run_case(
                 snap = snapshots[-1]
                 particle_series.write(sim.time, snap["position"], {
                     "velocity": snap["velocity"], "fluid_force": snap["drag_force"],
-                    "diameter": snap["diameter"],
+                    "diameter": snap["diameter"], "id": snap["id"],
                 })  # fmt: skip
 
             callbacks.append((schedules["particles"], write_particles))
@@ -408,7 +432,9 @@ def run_case(
             callbacks.append((schedules["fields"], write_fields))
         if "checkpoint" in schedules:
             callbacks.append((schedules["checkpoint"], checkpoints.periodic))
-        progress_bar = _Progress(case.run.end_time, progress)
+        monitor = RunMonitor(out, case, model, exit_rec, sessions, restart_time, reporter)
+        callbacks.append((Schedule(interval=case.output.every, at_end=True), monitor))
+        progress_bar = CoupledProgress(case.run.end_time, progress, restart_time or 0.0)
         callbacks.append((Schedule(wall_interval=0.5, at_end=True), progress_bar))
         sim = Simulation(
             model, case.run.end_time, callbacks=callbacks,
@@ -421,6 +447,7 @@ def run_case(
             health_check(model)  # the initial state
         checkpoints.remember(sim)
         result = sim.run()
+        sessions.update(result.time, "running" if result.status == "completed" else result.status)
         progress_bar.close()
         logger.info("coupled run %s at t = %.6e s after %d steps (%.1f s)",
                     result.status, result.time, sim.step_count, result.wall_time_s)  # fmt: skip
@@ -439,8 +466,13 @@ def run_case(
                 "coupled_wall_time_s": result.wall_time_s,
                 "steps": sim.step_count,
                 "resumed_from_time_s": restart_time,
+                **sessions.summary(),
+                "mesh_cells": int(mesh.n_cells),
+                "started_from": None if initial is None else str(initial.run_dir),
+                "particles_carried_over": carried,
             },
         )  # fmt: skip
+        sessions.update(result.time, result.status)
         if result.status == "failed":
             error = result.error
             if checkpoints.last_written is not None and checkpoints.last_good is not None:
@@ -452,4 +484,6 @@ def run_case(
     finally:
         if progress_bar is not None:
             progress_bar.close()
+        if sessions.current["status"] == "running":  # stopped by an exception
+            sessions.update(status="stopped by an error")
         detach_log_file(handler)

@@ -28,14 +28,14 @@ from aajet.post import (
     write_report,
     write_summary_json,
 )
+from aajet.post.centreline import CENTRELINE_FRACTION
 from aajet.study.comparison import coupling_label
 from aajet.theory.from_case import centreline_from_case
 
 logger = logging.getLogger(__name__)
 
-#: "Centreline" particle velocity: the mean over crossings with r′ < this fraction of the nozzle
-#: radius (a quarter: 6 % of the section, so that short runs still have samples there).
-CENTERLINE_RADIUS = 0.25
+#: "Centreline": r′ < this fraction of the nozzle radius (:mod:`aajet.post.centreline`).
+CENTERLINE_RADIUS = CENTRELINE_FRACTION
 
 
 def write_results(

@@ -61,18 +61,19 @@ def test_direction_and_first_crossing_selection():
 
 
 def test_centreline_and_mean_velocity_of_a_parabolic_profile(disk_crossings):
-    """Mean over the disc of U0 (1 − r²/R²) is U0/2; the centreline mean over r < 0.1 R is
-    U0 (1 − 0.01/2); the fit at r = 0 gives U0."""
+    """Mean over the disc of U0 (1 − r²/R²) is U0/2; the centreline mean over r < R/4 (the
+    definition of aajet.post.centreline) is U0 (1 − 1/32); the fit at r = 0 gives U0."""
     u0 = 100.0
     st = plane_statistics(disk_crossings(50_000, R, u0=u0, noise=0.5, seed=4), R, end_time=1.5e-3)
     assert st.mean_axial_velocity == pytest.approx(u0 / 2, abs=5 * u0 / np.sqrt(12 * 50_000))
-    assert st.centerline_radius == pytest.approx(0.1 * R)
+    assert st.centerline_radius == pytest.approx(0.25 * R)
     n_c = st.centerline_count
-    assert n_c == pytest.approx(500, abs=5 * np.sqrt(500))
-    sd = np.sqrt(0.5**2 + (0.01 * u0) ** 2 / 12)  # noise and profile spread inside 0.1 R
-    assert st.centerline_axial_velocity == pytest.approx(u0 * (1 - 0.005), abs=5 * sd / n_c**0.5)
+    assert n_c == pytest.approx(50_000 / 16, abs=5 * np.sqrt(50_000 / 16))
+    # noise and profile spread inside R/4: r²/R² is uniform on [0, 1/16] over the core
+    sd = np.sqrt(0.5**2 + (u0 / 16) ** 2 / 12)
+    assert st.centerline_axial_velocity == pytest.approx(u0 * (1 - 1 / 32), abs=5 * sd / n_c**0.5)
     assert st.centerline_axial_velocity_fit == pytest.approx(u0, rel=1e-3)
-    # the standard error is s/√n; s within 10 % of the known spread (n ≈ 500: SE(s)/s ≈ 3 %)
+    # the standard error is s/√n; s within 10 % of the known spread (n ≈ 3,100: SE(s)/s ≈ 1 %)
     assert st.centerline_axial_velocity_sem == pytest.approx(sd / np.sqrt(n_c), rel=0.10)
     assert st.turbophoresis is None
 

@@ -160,3 +160,22 @@ def test_empty_bins_are_nan_with_count_zero():
     assert empty.total == 0 and np.isnan(empty.fraction).all()
     conc = concentration(np.array([]), b, 1.0)
     assert (conc.count == 0).all() and (conc.flux == 0).all() and np.isnan(conc.pdf).all()
+
+
+def test_fit_standard_error_at_the_axis_matches_the_scatter_of_repeated_fits():
+    """a_0 of 300 independent data sets scatters as its least-squares standard error says."""
+    from aajet.post.radial import fit_even_polynomial
+
+    radius = 0.14e-3
+    rng = np.random.default_rng(2)
+    a0, se = [], []
+    for _ in range(300):
+        r = radius * np.sqrt(rng.random(400))  # uniform over the disc
+        u = 100.0 * (1.0 - (r / radius) ** 2) + rng.normal(0.0, 3.0, r.size)
+        fit = fit_even_polynomial(r, u, degree=4, length_scale=radius)
+        a0.append(fit.value_at_axis)
+        se.append(fit.value_at_axis_sem)
+    a0, se = np.array(a0), np.array(se)
+    assert np.mean(a0) == pytest.approx(100.0, abs=4 * np.std(a0) / np.sqrt(300))
+    # 300 repeats resolve the scatter to ≈ 4 % (1/√(2·300))
+    assert np.mean(se) == pytest.approx(np.std(a0, ddof=1), rel=0.12)

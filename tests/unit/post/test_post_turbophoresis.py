@@ -139,3 +139,61 @@ def test_sparse_and_empty_bins_give_nan_without_crashing():
     assert (none.count == 0).all() and not none.zones.matches_paper
     with pytest.raises(ValueError):
         turbophoresis(r, r, b, 0.0, R)
+
+
+def test_gstar_standard_error_matches_the_scatter_of_repeated_samples():
+    """Over 200 independent data sets of Gaussian u_r with the prescribed σ²(r), the scatter of
+    G* in each bin equals its standard error (within the 10 % that 200 repeats resolve), and
+    the mean G* is the exact −∂(σ²/U²)/∂r′ (unbiased)."""
+    b = radial_bins(R)
+    n_per_bin = 400
+    rc = np.repeat(b.centres, n_per_bin)
+    rng = np.random.default_rng(11)
+    g, s = [], []
+    for _ in range(200):
+        ur = rng.normal(0.0, np.sqrt(sigma2(rc)))
+        t = turbophoresis(rc, ur, b, U_GC, R)
+        g.append(t.gstar)
+        s.append(t.gstar_sem)
+    g, s = np.array(g), np.array(s)
+    scatter = g.std(axis=0, ddof=1)
+    np.testing.assert_allclose(s.mean(axis=0), scatter, rtol=0.15)
+    # Gaussian: Var(m₂) = 2σ⁴/n; the central difference of independent bins
+    h = b.edges[1] - b.edges[0]
+    inner = slice(1, b.size - 1)
+    var_sem2 = 2 * sigma2(b.centres) ** 2 / n_per_bin
+    expected = np.sqrt(var_sem2[2:] + var_sem2[:-2]) / (2 * h) / U_GC**2
+    np.testing.assert_allclose(s.mean(axis=0)[inner], expected, rtol=0.05)
+    exact = -dsigma2_dr(b.centres) / U_GC**2
+    np.testing.assert_allclose(g.mean(axis=0)[inner], exact[inner],
+                               atol=float(4 * expected.max() / np.sqrt(200)))  # fmt: skip
+
+
+def test_zone_statements_without_data_are_not_evaluable_with_the_reason():
+    """Crossings only below 0.10 mm: the middle and outer statements are None (not evaluable,
+    the reason names the radii), never False, and the reading does not 'fail to match'."""
+    b = radial_bins(R)
+    q = paper_like_q(b.centres / R)
+    r, ur = two_point_from_q(b, q)
+    keep = r < 0.095e-3
+    t = turbophoresis(r[keep], ur[keep], b, U_GC, R)
+    z = t.zones
+    assert z.middle_positive is None and z.outer_negative is None
+    assert z.matches_paper is None
+    assert "0.12–0.14 mm" in z.not_evaluable["outer_negative"]
+    assert "no radial bin" in z.not_evaluable["middle_positive"]
+
+
+def test_zone_sign_within_two_standard_errors_is_not_evaluable():
+    """Pure noise (σ² constant): the sign statements are not read from noise."""
+    b = radial_bins(R)
+    rc = np.repeat(b.centres, 50)
+    ur = np.random.default_rng(5).normal(0.0, 2.0, rc.size)
+    t = turbophoresis(rc, ur, b, U_GC, R)
+    for name in ("middle_positive", "outer_negative"):
+        value = getattr(t.zones, name)
+        i = 1 if name == "middle_positive" else 2
+        significant = abs(t.zones.mean_gstar[i]) > 2 * t.zones.mean_gstar_sem[i]
+        assert (value is None) == (not significant)
+        if value is None:
+            assert "within two standard errors" in t.zones.not_evaluable[name]

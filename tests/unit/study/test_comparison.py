@@ -69,7 +69,8 @@ def test_read_run_restores_the_axial_profile(two_runs):
     mean = np.bincount(idx, weights=u, minlength=n.size) / np.maximum(n, 1)
     np.testing.assert_array_equal(run.axial.axis_count, n)
     np.testing.assert_allclose(run.axial.axis_velocity_mean[n > 0], mean[n > 0], rtol=1e-12)
-    assert run.axial.nozzle_length == 7e-3 and run.axial.axis_radius == pytest.approx(0.07e-3)
+    # the centreline core r′ < R/4 (aajet.post.centreline) of the 0.14 mm radius
+    assert run.axial.nozzle_length == 7e-3 and run.axial.axis_radius == pytest.approx(0.035e-3)
 
 
 def test_different_operating_points_get_their_own_theory(tmp_path):
