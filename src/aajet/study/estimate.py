@@ -11,9 +11,10 @@ threads, other jobs sharing it):
   gas iteration per ``pseudo_steady_iterations``) costs :data:`STEP_OVERHEAD_S` plus
   :data:`STEP_S_PER_CELL` per cell: 16 ms on the quickstart mesh (4,820 cells, 8,000 steps in
   ≈ 127 s after compilation) and 100 ms on the paper mesh (55,692 cells);
-* coupled run with a time-accurate gas: one explicit gas step per CFL step, ≈ 12.6 ns for the
-  paper's 25 µm cells at CFL 0.8 (scaled with the smallest cell size and the CFL number), at
-  :data:`GAS_STEP_S_PER_CELL` per cell (≈ 1 M cell-steps/s), plus the DEM and coupling work;
+* coupled run with a time-accurate gas: coupling steps of a whole number of DEM steps no longer
+  than the gas CFL step, ≈ 12.6 ns for the paper's 25 µm cells at CFL 0.8 (scaled with the
+  smallest cell size and the CFL number), so one gas step per 10 ns DEM step on the paper mesh,
+  at :data:`GAS_STEP_S_PER_CELL` per cell (≈ 1 M cell-steps/s), plus the DEM and coupling work;
 * compilation of the kernels in a fresh install (:mod:`aajet.study.kernels`), and a few seconds
   of statistics and figures.
 
@@ -22,6 +23,7 @@ It is an order of magnitude for planning (± 50 % on a similar machine), not a m
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from aajet.config import Case
@@ -104,10 +106,13 @@ def estimate_run_time(
         coupled_s = steps * per_step
     else:
         h = min(float(x) for x in case.mesh.cell_size)
-        dt_gas = PAPER_CFL_STEP_S * (h / PAPER_CELL_SIZE_M) * (0.8 / float(case.gas.cfl))
-        steps = int(round(end / max(dt_gas, dt_dem)))
-        # every gas step: the explicit gas update, plus the DEM and coupling work of the step
-        coupled_s = steps * (GAS_STEP_S_PER_CELL * cells + STEP_OVERHEAD_S)
+        dt_cfl = PAPER_CFL_STEP_S * (h / PAPER_CELL_SIZE_M) * (0.8 / float(case.gas.cfl))
+        # a coupling step is a whole number of DEM steps, at most the CFL step (at least one
+        # DEM step, with several gas steps in it when the CFL step is shorter)
+        n_sub = max(1, math.floor(dt_cfl / dt_dem * (1.0 + 1e-9)))
+        steps = int(round(end / (n_sub * dt_dem)))
+        gas_steps = steps * max(1, math.ceil(n_sub * dt_dem / dt_cfl * (1.0 - 1e-9)))
+        coupled_s = gas_steps * GAS_STEP_S_PER_CELL * cells + steps * STEP_OVERHEAD_S
     compile_s = 0.0 if kernels_cached else float(COMPILE_TIME_ESTIMATE_S)
     return RunTimeEstimate(int(cells), gas_s, steps, coupled_s, compile_s)
 

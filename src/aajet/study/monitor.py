@@ -191,8 +191,9 @@ class RunMonitor:
     sessions : RunSessions
         The session bookkeeping (wall time over sessions).
     resume_time : float, optional
-        Simulated time of the checkpoint a resumed run starts from [s]: the rows after it (written
-        by the interrupted session, whose work is repeated) are dropped; the others are kept.
+        Simulated time of the checkpoint a resumed run starts from [s]: the rows from it on
+        (written by the interrupted session, whose work is repeated; the resumed session writes
+        its own row at that time) are dropped, the earlier ones kept.
     reporter : callable, optional
         Called with ``("monitor", row)`` after each row (the CLI prints it with --no-progress).
     """
@@ -222,13 +223,13 @@ class RunMonitor:
         atomic_write_text(self.path, buffer.getvalue())
 
     def _rows_until(self, t: float) -> list[list[str]]:
-        """The rows of the existing file with time_s ≤ t."""
+        """The rows of the existing file with time_s < t."""
         with self.path.open(encoding="utf-8", newline="") as fh:
             rows = list(csv.reader(fh))
         if not rows or tuple(rows[0]) != COLUMNS:
             logger.warning("%s has other columns; starting it afresh", self.path)
             return []
-        return [r for r in rows[1:] if r and float(r[0]) <= t * (1.0 + 1e-9)]
+        return [r for r in rows[1:] if r and float(r[0]) < t * (1.0 - 1e-9)]
 
     def row(self, sim: Any) -> dict[str, Any]:
         """The monitor values now (see the module docstring)."""

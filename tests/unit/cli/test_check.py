@@ -51,3 +51,24 @@ def test_missing_file_and_bad_set(capsys):
     assert "case file not found" in capsys.readouterr().err
     assert main(["check", "--set", "gas.cfl"]) == EXIT_INVALID_INPUT
     assert "--set = 'gas.cfl'" in capsys.readouterr().err
+
+
+def test_check_prints_the_mesh_cell_count_and_a_run_time_estimate(tmp_path, capsys):
+    """The cell count is that of the mesh the run builds; the estimate is the one of
+    aajet.study.estimate for it (no gas cache in an empty folder)."""
+    from aajet.config import load_case
+    from aajet.mesh import build_mesh
+    from aajet.study.estimate import estimate_run_time, estimate_text
+    from aajet.study.kernels import kernels_compiled
+
+    args = ["check", "--set", 'mesh.cell_size=["70 um","70 um","110 um"]',
+            "--gas-cache", str(tmp_path / "empty")]  # fmt: skip
+    assert main(args) == EXIT_OK
+    out = capsys.readouterr().out
+    case = load_case(None, ['mesh.cell_size=["70 um","70 um","110 um"]'])
+    cells = build_mesh(case.mesh).n_cells
+    assert f"  mesh: {cells:,} cells" in out
+    expected = estimate_run_time(case, cells, gas_cached=False,
+                                 kernels_cached=kernels_compiled() is not False)  # fmt: skip
+    assert f"  run time: {estimate_text(expected)}" in out
+    assert "steady gas" in out and "8,000 steps" in out

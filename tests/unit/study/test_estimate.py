@@ -1,0 +1,37 @@
+"""The run-time estimate of ``aajet check`` reproduces the measurements it is built from
+(docs/performance.md) within its stated ± 50 %."""
+
+import pytest
+
+from aajet.config import load_case
+from aajet.study.estimate import estimate_run_time, estimate_text
+
+
+def test_quickstart_estimate_matches_the_measured_run():
+    """Fresh install, 2 cores: 3 min 44 s (gas 72 s, coupled 162 s with compilation)."""
+    case = load_case("quickstart")
+    e = estimate_run_time(case, 4820, gas_cached=False, kernels_cached=False)
+    assert e.coupling_steps == 8000  # 0.4 ms / (5 × 10 ns)
+    assert e.total_s == pytest.approx(224.0, rel=0.5)
+    cached = estimate_run_time(case, 4820, gas_cached=True, kernels_cached=True)
+    assert cached.gas_s == 0.0 and cached.compile_s == 0.0
+    assert cached.coupled_s == pytest.approx(127.0, rel=0.5)  # 162 s less ≈ 35 s compilation
+
+
+def test_paper_case_estimate_matches_the_measured_run():
+    """zhu2021_baseline: 82 min on a shared machine; gas 390 s idle to 989 s shared."""
+    case = load_case("zhu2021_baseline")
+    e = estimate_run_time(case, 55692)
+    assert e.coupling_steps == 30000
+    assert e.total_s == pytest.approx(82 * 60, rel=0.5)
+    assert 390 / 1.5 < e.gas_s < 989 * 1.5
+
+
+def test_time_accurate_gas_costs_a_gas_step_per_cfl_step():
+    """Explicit gas on the paper mesh: the CFL step (12.6 ns) holds one DEM step of 10 ns, so
+    150,000 coupling steps with one gas step each, ≈ 3 h (performance.md)."""
+    case = load_case("zhu2021_baseline", ['coupling.gas_stepping="time_accurate"'])
+    e = estimate_run_time(case, 55692, gas_cached=True)
+    assert e.coupling_steps == 150_000
+    assert e.coupled_s == pytest.approx(3 * 3600, rel=0.5)
+    assert "steady gas cached" in estimate_text(e)
