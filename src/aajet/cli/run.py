@@ -188,26 +188,35 @@ def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
     print(f"  results in {out}")
 
 
-def _fmt(value: Any, scale: float = 1.0, digits: int = 1) -> str:
-    return "n/a" if value is None else f"{value * scale:.{digits}f}"
-
-
 def _print_run_summary(s: dict[str, Any], out: Path) -> None:
+    from aajet.post.names import words
+    from aajet.post.precision import with_error
+
+    run = s.get("run") or {}
+    total = run.get("total_wall_time_s", s["wall_time_s"])
+    sessions = run.get("sessions", 1)
     print(
         f"run {s['status']}: {s['simulated_time_s'] * 1e3:.3f} ms simulated in "
-        f"{s['wall_time_s']:.0f} s; particles injected {s['particles_injected']}, in the "
-        f"domain {s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
+        f"{s['wall_time_s']:.0f} s"
+        + (f" ({total:.0f} s over {sessions} sessions)" if sessions and sessions > 1 else "")
+        + f"; particles injected {s['particles_injected']}, in the domain "
+        f"{s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
         f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s"
     )
     for plane in ("exit_plane", "free_jet_plane"):
         p = s.get(plane)
         if not p:
             continue
-        shares = ", ".join(_fmt(x, 100, 0) for x in p["region_shares"])
+        shares = ", ".join(with_error(f, e, scale=100.0) for f, e in
+                           zip(p["region_shares"], p.get("region_shares_sem") or [None] * 3,
+                               strict=True))  # fmt: skip
+        mean = with_error(p["mean_axial_velocity"], p.get("mean_axial_velocity_sem"), "m/s")
+        core = with_error(p["centerline_axial_velocity"], p.get("centerline_axial_velocity_sem"),
+                          "m/s")  # fmt: skip
+        gstar = with_error(p["gstar_max"], p.get("gstar_max_sem"), "1/m")
         print(
-            f"  {plane.replace('_', ' ')}: {p['crossings']} crossings, mean axial velocity "
-            f"{_fmt(p['mean_axial_velocity'])} m/s, centreline "
-            f"{_fmt(p['centerline_axial_velocity'])} m/s, regions 1/2/3 {shares} %, "
-            f"G*max {_fmt(p['gstar_max'], 1, 3)} 1/m"
+            f"  {words(plane)}: {p['crossings']} crossings; mean axial velocity {mean}, "
+            f"centreline (r′ < R/4, {p.get('centerline_crossings', 0)} crossings) {core}; "
+            f"regions 1/2/3 {shares} %; G*max {gstar}"
         )
     print(f"  report: {out / 'report.md'}")

@@ -1,22 +1,27 @@
 """Common look and atomic PNG output of the post-processing figures.
 
 Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot state, Agg canvas),
-with readable fonts, and saved at 150 dpi through a temporary file and ``os.replace``.
+with readable fonts, and saved at 150 dpi through a temporary file and ``os.replace``. The
+helpers here give every figure the same reference lines (nozzle exit, nozzle wall), labelled in
+the legend, the same wording of planes, and the same note on what the error bars are.
 """
 
 from __future__ import annotations
 
 import contextlib
 import logging
+import math
 import os
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import matplotlib as mpl
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from aajet.mesh.io.atomic import atomic_open
+from aajet.post.names import words
 
 logger = logging.getLogger(__name__)
 
@@ -36,6 +41,11 @@ RC = {
 }
 #: Metres → millimetres for radial and axial axes.
 MM = 1e3
+#: What the error bars of every figure are.
+ERROR_BARS = "error bars: ± 1 standard error"
+#: Style of the reference lines.
+EXIT_LINE = {"color": "0.3", "ls": "--", "lw": 1.0}
+WALL_LINE = {"color": "0.45", "ls": "-.", "lw": 1.0}
 
 
 @contextlib.contextmanager
@@ -62,3 +72,27 @@ def save_figure(fig: Figure, path: str | os.PathLike) -> Path:
         fig.savefig(fh, format="png", dpi=DPI)
     logger.info("wrote figure %s", path)
     return path
+
+
+def plane_label(name: str, z: float, crossings: int | None = None) -> str:
+    """``'nozzle exit, z = 7 mm (192 crossings)'``: a plane in a reader's words."""
+    text = words(name)
+    if math.isfinite(z):
+        text += f", z = {z * MM:.3g} mm"
+    if crossings is not None:
+        text += f" ({crossings:,} crossings)"
+    return text
+
+
+def mark_exit(ax: Any, nozzle_length: float, label: bool = True) -> None:
+    """Vertical line at the nozzle exit z = L, labelled in the legend."""
+    if math.isfinite(nozzle_length):
+        ax.axvline(nozzle_length * MM, label=f"nozzle exit, z = L = {nozzle_length * MM:.3g} mm"
+                   if label else None, **EXIT_LINE)  # fmt: skip
+
+
+def mark_wall(ax: Any, nozzle_radius: float, label: bool = True) -> None:
+    """Vertical line at the nozzle wall r′ = R, labelled in the legend."""
+    if math.isfinite(nozzle_radius):
+        ax.axvline(nozzle_radius * MM, label=f"nozzle wall, r′ = R = {nozzle_radius * MM:.3g} mm"
+                   if label else None, **WALL_LINE)  # fmt: skip

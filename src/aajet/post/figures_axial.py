@@ -16,41 +16,61 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from aajet.post.axial import AxialProfile
-from aajet.post.figure_style import MM, figure_style, new_figure, save_figure
+from aajet.post.figure_style import (
+    ERROR_BARS,
+    MM,
+    figure_style,
+    mark_exit,
+    new_figure,
+    save_figure,
+)
 from aajet.theory.particle_velocity import CentrelineVelocity
 
 
-def _mark_exit(ax, nozzle_length: float) -> None:
-    if math.isfinite(nozzle_length):
-        ax.axvline(nozzle_length * MM, color="0.3", ls="--", lw=1.0, label="nozzle exit")
+def _samples_text(profile: AxialProfile) -> str:
+    start = profile.statistics_start
+    since = f" from t = {start * 1e3:.3g} ms" if math.isfinite(start) else ""
+    width = float(np.mean(np.diff(profile.edges))) * MM
+    return (f"{profile.snapshots:,} snapshots{since}, {profile.samples:,} particle samples, "
+            f"{width:.3g} mm bins")
+
+
+#: The legend of the 1-D theory curve (``aajet theory``).
+THEORY_LABEL = "1-D theory: Fanno nozzle flow, single-particle drag model"
 
 
 def axial_profile_figure(profile: AxialProfile, title: str | None = None) -> Figure:
-    """Mean axial particle velocity and drag force along nozzle and free jet (paper Fig. 9)."""
+    """Mean axial particle velocity and drag force along nozzle and free jet (paper Fig. 9).
+
+    Top: the bin means of u_z of all particles (band: ± 1 standard error) and of the particles
+    on the centreline (r′ < R/4, with error bars); bottom: the mean drag force, magnitude and
+    axial component. The nozzle exit is marked and labelled.
+    """
     with figure_style():
-        fig, (ax_u, ax_f) = new_figure(2, 1, height=6.0, sharex=True)
+        fig, (ax_u, ax_f) = new_figure(2, 1, width=7.0, height=6.4, sharex=True)
         z = profile.centres * MM
-        ax_u.plot(z, profile.axial_velocity_mean, "o-", ms=3, label="all particles")
+        u, se = profile.axial_velocity_mean, profile.axial_velocity_sem
+        ax_u.plot(z, u, "-", color="C0", label="all particles: bin mean")
+        ax_u.fill_between(z, u - se, u + se, color="C0", alpha=0.25, lw=0,
+                          label="all particles: ± 1 standard error")  # fmt: skip
         if np.isfinite(profile.axis_velocity_mean).any():
-            ax_u.plot(
-                z,
-                profile.axis_velocity_mean,
-                "s--",
-                ms=2.5,
-                label=f"r′ < {profile.axis_radius * MM:.3g} mm",
-            )
-        _mark_exit(ax_u, profile.nozzle_length)
-        ax_u.set_ylabel("Mean particle velocity u_z [m/s]")
-        ax_u.legend(loc="best")
-        ax_f.plot(z, profile.drag_magnitude_mean * 1e6, "o-", ms=3, color="C3", label="|F_d|")
-        ax_f.plot(z, profile.drag_axial_mean * 1e6, "--", color="C1", label="F_d,z")
-        _mark_exit(ax_f, profile.nozzle_length)
-        ax_f.set_ylabel("Mean drag force [µN]")
+            ax_u.errorbar(z, profile.axis_velocity_mean, yerr=profile.axis_velocity_sem,
+                          fmt="s", ms=3, capsize=1.5, color="C1", label=(
+                              f"centreline, r′ < R/4 = {profile.axis_radius * MM:.3g} mm "
+                              "(± 1 standard error)"))  # fmt: skip
+        mark_exit(ax_u, profile.nozzle_length)
+        ax_u.set_ylabel("Mean axial particle velocity u_z [m/s]")
+        ax_u.legend(loc="best", fontsize=8)
+        ax_f.plot(z, profile.drag_magnitude_mean * 1e6, "o-", ms=3, color="C3",
+                  label="magnitude |F_d|")  # fmt: skip
+        ax_f.plot(z, profile.drag_axial_mean * 1e6, "--", color="C2",
+                  label="axial component F_d,z")  # fmt: skip
+        mark_exit(ax_f, profile.nozzle_length, label=False)
+        ax_f.set_ylabel("Mean drag force on a particle [µN]")
         ax_f.set_xlabel("Axial position z from the nozzle inlet [mm]")
-        ax_f.legend(loc="best")
-        ax_u.set_title(
-            title or f"Axial profiles ({profile.snapshots} snapshots, {profile.samples} samples)"
-        )
+        ax_f.legend(loc="best", fontsize=8)
+        heading = title or "Particle velocity and drag force along the nozzle and free jet"
+        ax_u.set_title(f"{heading}\n({_samples_text(profile)})", fontsize=10.5)
     return fig
 
 
@@ -66,13 +86,13 @@ def centreline_comparison_figure(
     theories: Sequence[tuple[str, CentrelineVelocity]],
     use_axis: bool = True,
     run_theory: Sequence[int] | None = None,
-    title: str = "Particle velocity: simulation vs 1-D theory",
+    title: str = "Centreline particle velocity (r′ < R/4) against the 1-D theory",
 ) -> Figure:
     """Simulated centreline particle velocity vs z of runs with 1-D theory curves (Figs. 5–6).
 
-    Top panel: the velocities; bottom panel: each run's deviation from its theory,
-    δ(z) = (u_sim(z) − u_theory(z)) / u_theory(z) in %, which makes differences of a few per cent
-    visible.
+    Top panel: the velocities (simulations with ± 1 standard error of the bin means); bottom
+    panel: each run's deviation from its theory, δ(z) = (u_sim(z) − u_theory(z)) / u_theory(z)
+    in %, which makes differences of a few per cent visible; the line δ = 0 is labelled.
 
     Parameters
     ----------
@@ -81,7 +101,7 @@ def centreline_comparison_figure(
     theories : sequence of (label, CentrelineVelocity)
         From :func:`aajet.theory.particle_velocity.centreline_velocity`; lines.
     use_axis : bool
-        Plot the near-axis mean (r′ < axis_radius) rather than the all-particle mean.
+        Plot the centreline mean (r′ < axis_radius, R/4) rather than the all-particle mean.
     run_theory : sequence of int, optional
         Index into ``theories`` of each run's own theory (default: the first for all).
     """
@@ -99,21 +119,26 @@ def centreline_comparison_figure(
             style = ("-", "--", ":", "-.")[i % 4]
             ax.plot(theory.z * MM, theory.particle_velocity, linestyle=style, color="k",
                     lw=1.6 if i == 0 else 1.3, label=label)  # fmt: skip
-        ax_d.axhline(0.0, color="k", lw=1.0)
+        ax_d.axhline(0.0, color="k", lw=1.0, label="theory (δ = 0)")
         for i, (label, p) in enumerate(runs):
             series = p.axis_velocity_mean if use_axis else p.axial_velocity_mean
+            error = p.axis_velocity_sem if use_axis else p.axial_velocity_sem
             style = {"marker": markers[i % len(markers)], "ms": 3.5, "color": f"C{i}"}
-            ax.plot(p.centres * MM, series, ls="none", label=label, **style)
+            ax.errorbar(p.centres * MM, series, yerr=error, ls="none", capsize=1.5, label=label,
+                        **style)  # fmt: skip
             ref = theories[which[i]][1]
             u_ref = np.interp(p.centres, ref.z, ref.particle_velocity)
-            # δ = (u_sim − u_theory) / u_theory
-            ax_d.plot(p.centres * MM, 100.0 * (series - u_ref) / u_ref, ls="-", lw=0.8, **style)
-        _mark_exit(ax, runs[0][1].nozzle_length)
-        _mark_exit(ax_d, runs[0][1].nozzle_length)
+            # δ = (u_sim − u_theory) / u_theory, its error SE(u_sim) / u_theory
+            delta = 100.0 * (series - u_ref) / u_ref
+            ax_d.errorbar(p.centres * MM, delta, yerr=100.0 * error / u_ref, ls="-", lw=0.8,
+                          capsize=1.5, **style)  # fmt: skip
+        mark_exit(ax, runs[0][1].nozzle_length)
+        mark_exit(ax_d, runs[0][1].nozzle_length, label=False)
         ax_d.set_xlabel("Axial position z from the nozzle inlet [mm]")
         ax.set_ylabel("Centreline particle velocity [m/s]")
-        ax_d.set_ylabel("Deviation from theory [%]")
-        ax.set_title(title)
+        ax_d.set_ylabel("Deviation δ from the theory [%]")
+        ax_d.legend(loc="lower right", fontsize=8)
+        ax.set_title(f"{title}\n({ERROR_BARS} of the bin means)", fontsize=10.5)
         if many:  # long legends go below the plot, not over the curves
             fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
                        fontsize="small")  # fmt: skip
@@ -135,7 +160,7 @@ def theory_comparison_figure(
     See :func:`centreline_comparison_figure`; ``unresolved`` is the unresolved (host-cell) twin.
     """
     runs = [(label, profile)] + ([(unresolved_label, unresolved)] if unresolved is not None else [])
-    return centreline_comparison_figure(runs, [("1-D theory", theory)], use_axis)
+    return centreline_comparison_figure(runs, [(THEORY_LABEL, theory)], use_axis)
 
 
 def plot_theory_comparison(

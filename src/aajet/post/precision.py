@@ -72,13 +72,10 @@ def with_error(value: Any, error: Any = None, unit: str = "", scale: float = 1.0
     if not _finite(error) or float(error) == 0.0:
         return significant(v) + suffix
     e = abs(float(error) * scale)
+    if v != 0.0 and e < 1e-6 * abs(v):  # an error at round-off level: not worth its digits
+        return f"{significant(v, 6)} ± {significant(e, ERROR_DIGITS)}{suffix}"
     d = decimals_of(e)
     if d > 0:
         return f"{v:,.{d}f} ± {e:.{d}f}{suffix}"
     step = 10.0 ** (-d)  # round to tens, hundreds, ... when the error is that large
     return f"{round(v / step) * step:,.0f} ± {round(e / step) * step:,.0f}{suffix}"
-
-
-def percent_with_error(fraction: Any, error: Any = None) -> str:
-    """A share (0–1) with its standard error as a percentage: ``'23.4 ± 3.1 %'``."""
-    return with_error(fraction, error, "%", scale=100.0)

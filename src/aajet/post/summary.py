@@ -39,6 +39,7 @@ from aajet.post.axial import AxialProfile
 from aajet.post.centreline import CENTRELINE_DEFINITION
 from aajet.post.crossings import PlaneStatistics
 from aajet.post.gas_profiles import GasExitProfile
+from aajet.post.precision import significant
 
 SCHEMA_VERSION = 1
 #: Keys every plane sub-dict must have.
@@ -157,13 +158,14 @@ def not_evaluable_reasons(stats: PlaneStatistics) -> dict[str, str]:
         Summary key → reason, for the keys whose value is NaN / null.
     """
     sel = stats.selection
-    start_ms = f"{stats.statistics_start * 1e3:.3g} ms"
-    core = f"{CENTRELINE_DEFINITION} = {stats.centerline_radius * 1e3:.3g} mm"
+    start_ms = f"{significant(stats.statistics_start, 3, 1e3)} ms"
+    core = f"{CENTRELINE_DEFINITION} = {significant(stats.centerline_radius, 3, 1e3)} mm"
     reasons: dict[str, str] = {}
     if sel.count == 0:
         none = (f"no crossing of this plane after the statistics start t = {start_ms} "
                 f"({sel.total} recorded, {sel.discarded_transient} before it)")  # fmt: skip
-        for key in ("mean_axial_velocity", "region_shares", "centerline_axial_velocity_fit"):
+        for key in ("mean_axial_velocity", "region_shares", "centerline_axial_velocity_fit",
+                    "centerline_axial_velocity"):  # fmt: skip
             reasons[key] = none
     elif sel.count == 1:
         reasons["mean_axial_velocity_sem"] = "one crossing: no standard error"
@@ -178,9 +180,12 @@ def not_evaluable_reasons(stats: PlaneStatistics) -> dict[str, str]:
     tur = stats.turbophoresis
     if tur is None:
         reasons["gstar_max"] = "no gas centreline exit velocity U_g,c to normalise u′ with"
+        reasons["gas_centerline_exit_velocity"] = "no gas exit profile given to the statistics"
     elif not math.isfinite(tur.gstar_max):
         reasons["gstar_max"] = ("no two neighbouring radial bins with ≥ 2 crossings each "
                                 "(u′ needs two crossings per bin, G* two bins)")  # fmt: skip
+    if "gstar_max" in reasons:
+        reasons["r_at_gstar_max_m"] = reasons["gstar_max"]
     return reasons
 
 

@@ -144,9 +144,9 @@ class GStarZones:
     inner_small, middle_positive, outer_negative : bool or None
         The paper's statement of each zone: True or False where it can be evaluated, None where
         it cannot (the reason is in :attr:`not_evaluable`). The inner zone is small when
-        |mean G*| ≤ ``small_fraction`` · max |G*| over r′ < R; the signs of the middle and
-        outer zones are read only where the zone mean differs from 0 by more than two standard
-        errors.
+        |mean G*| + 2 SE ≤ ``small_fraction`` · max |G*| over r′ < R, and not small when
+        |mean G*| − 2 SE exceeds it; the signs of the middle and outer zones are read only where
+        the zone mean differs from 0 by more than two standard errors.
     not_evaluable : dict
         Statement name → why it cannot be evaluated.
     """
@@ -257,7 +257,21 @@ def gstar_zones(
             reasons[name] = f"no radial bin with a valid G* (≥ 2 crossings) in r′ = {ranges[i]}"
             values.append(None)
         elif i == 0:
-            values.append(bool(abs(mean[0]) <= small_fraction * gmax))
+            # small: |mean| ≤ f·max|G*| even at two standard errors; large: beyond it even then
+            bound = small_fraction * gmax
+            if abs(mean[0]) + 2.0 * mean_sem[0] <= bound:
+                values.append(True)
+            elif abs(mean[0]) - 2.0 * mean_sem[0] > bound:
+                values.append(False)
+            else:
+                reasons[name] = (f"the mean G* in r′ = {ranges[0]}, {mean[0]:.2g} ± "
+                                 f"{mean_sem[0]:.2g} 1/m, cannot be told from "
+                                 f"{small_fraction:g} × max |G*| = {bound:.2g} 1/m within "
+                                 "two standard errors")  # fmt: skip
+                values.append(None)
+        elif mean[i] == 0.0:
+            reasons[name] = f"the mean G* in r′ = {ranges[i]} is 0"
+            values.append(None)
         elif abs(mean[i]) <= 2.0 * mean_sem[i]:
             reasons[name] = (f"the mean G* in r′ = {ranges[i]}, {mean[i]:.2g} ± "
                              f"{mean_sem[i]:.2g} 1/m, is within two standard errors "

@@ -34,6 +34,7 @@ from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post import AxialProfile, centreline_comparison_figure, read_axial_csv
 from aajet.post.centreline import centreline_radius
 from aajet.post.figure_style import save_figure
+from aajet.post.names import words
 from aajet.post.report import markdown_table
 from aajet.theory import CentrelineVelocity, centreline_from_case, theory_inputs
 
@@ -68,12 +69,12 @@ class RunRecord:
 
 
 def coupling_label(case: Case) -> str:
-    """'semi-resolved CFD-DEM (double_cosine, κ = 3)' / 'unresolved CFD-DEM (host_cell)'."""
+    """'semi-resolved CFD-DEM (double cosine kernel, κ = 3)' / 'unresolved CFD-DEM (host-cell
+    averaging)': the coupling in the words of :mod:`aajet.post.names`."""
     c = case.coupling
-    method = c.method.replace("_", "-")
     if c.method == "unresolved":
-        return f"{method} CFD-DEM ({c.kernel})"
-    return f"{method} CFD-DEM ({c.kernel}, κ = {c.support_factor:g})"
+        return f"{words(c.method)} ({words(c.kernel)})"
+    return f"{words(c.method)} ({words(c.kernel)}, κ = {c.support_factor:g})"
 
 
 #: Sections whose keys never distinguish runs in a legend (names, descriptions, output folders).
@@ -256,7 +257,7 @@ def _markdown(
         ]
     lines += ["## Runs", ""]
     lines += [f"{i + 1}. `{r.path}`: case {r.case.case.name}, {coupling_label(r.case)}, "
-              f"drag {r.case.coupling.drag}" for i, r in enumerate(runs)]  # fmt: skip
+              f"{words(r.case.coupling.drag)}" for i, r in enumerate(runs)]  # fmt: skip
     if figure:
         lines += ["", "## Centreline particle velocity", "", f"![centreline]({figure})"]
     return "\n".join(lines) + "\n"

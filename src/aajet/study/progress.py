@@ -86,7 +86,7 @@ class CoupledProgress:
 
             self.bar = tqdm(total=round(end_time * 1e6, 3), desc="coupled run", unit="µs",
                             file=sys.stderr, bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} µs "
-                            "[{elapsed}, {postfix}]")  # fmt: skip
+                            "[{elapsed}{postfix}]")  # fmt: skip
             self.bar.n = round(start_time * 1e6, 3)
 
     def __call__(self, sim: Any) -> None:

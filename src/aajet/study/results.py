@@ -28,7 +28,8 @@ from aajet.post import (
     write_report,
     write_summary_json,
 )
-from aajet.post.centreline import CENTRELINE_FRACTION
+from aajet.post.centreline import CENTRELINE_FRACTION, centreline_text
+from aajet.post.names import words
 from aajet.study.comparison import coupling_label
 from aajet.theory.from_case import centreline_from_case
 
@@ -98,7 +99,7 @@ def write_results(
     )
     summary = build_summary(exit_stats, jet_stats, axial, gas_exit, run=run)
     summary["gas_steady_state"] = gas_info
-    # the headline numbers also at the top level (issue 6, item 5)
+    # the headline numbers also at the top level
     for key in ("simulated_time_s", "wall_time_s", "particles_injected", "particles_in_domain",
                 "particles_exited", "air_mass_flow_rate", "status"):  # fmt: skip
         summary[key] = run[key]
@@ -109,29 +110,55 @@ def write_results(
     write_axial_csv(stats_dir / "axial.csv", axial)
     write_gas_exit_csv(stats_dir / "gas_exit_bins.csv", gas_exit)
 
-    figures: list[tuple[str, str]] = []
+    figures: list[tuple[str, str, str]] = []
 
-    def figure(title: str, name: str, plot: Any, *args: Any, **kwargs: Any) -> None:
+    def figure(heading: str, caption: str, name: str, plot: Any, *args: Any, **kwargs: Any) -> None:
         try:
             plot(*args, fig_dir / name, **kwargs)
-            figures.append((title, f"figures/{name}"))
+            figures.append((heading, f"figures/{name}", caption))
         except (ValueError, RuntimeError) as error:  # too few samples for a figure
             logger.warning("figure %s not written: %s", name, error)
 
-    figure("Particle velocity and drag along the nozzle and free jet (paper Fig. 9)",
+    core = centreline_text(radius)
+    window = f"t = {t_stat * 1e3:.3g}–{t_end * 1e3:.3g} ms"
+    errors = "Error bars and bands: ± 1 standard error of the mean, samples taken as independent."
+    figure("Particle velocity and drag force along the nozzle and free jet (paper Fig. 9)",
+           f"Bin means over the particle snapshots of {window}, all particles and those on the "
+           f"centreline ({core}); bottom: the mean fluid force on a particle. {errors}",
            "axial_velocity_drag.png", plot_axial_profile, axial)  # fmt: skip
-    figure("Centreline particle velocity against the 1-D theory (paper Figs. 5-6)",
+    figure("Centreline particle velocity against the 1-D theory (paper Figs. 5–6)",
+           f"Simulated: mean axial velocity of the particles with {core} per 0.1 mm bin, "
+           f"{window}. Theory: `aajet theory` of this case (Fanno nozzle flow, single-particle "
+           f"drag, no loading). Bottom: deviation (simulated − theory)/theory. {errors}",
            "theory_comparison.png", plot_theory_comparison, axial,
            centreline_from_case(case), label=coupling_label(case))  # fmt: skip
-    figure("Radial axial-velocity profiles at the exit and the free-jet plane (paper Fig. 10)",
-           "radial_velocity.png", plot_radial_velocity, [exit_stats, jet_stats])  # fmt: skip
-    figure("Particle number concentration across the planes (paper Figs. 10, 13)",
-           "concentration.png", plot_concentration, [exit_stats, jet_stats])  # fmt: skip
-    figure("Shares of regions 1-3 (paper Figs. 13, 16)", "region_shares.png",
-           plot_region_shares, {"exit": exit_stats, "free jet": jet_stats})  # fmt: skip
-    figure("Radial velocity fluctuation and turbophoresis pseudo-gradient G* (paper Fig. 12)",
-           "turbophoresis.png", plot_turbophoresis, [exit_stats, jet_stats])  # fmt: skip
-    figure("Gas velocity, k and epsilon across the nozzle exit (paper Figs. 11, 17)",
-           "gas_exit.png", plot_gas_exit, gas_exit)  # fmt: skip
-    write_report(out / "report.md", summary, figures, title=f"aajet run: {case.case.name}")
+    figure("Axial particle velocity across the nozzle exit and the free-jet section "
+           "(paper Fig. 10b)",
+           f"Mean axial velocity of the crossings per radial bin (width R/14), {window}, with "
+           f"the even-polynomial fit. {errors}", "radial_velocity.png", plot_radial_velocity,
+           [exit_stats, jet_stats])  # fmt: skip
+    figure("Particle number concentration across the nozzle exit and the free-jet section "
+           "(paper Figs. 10c, 13)",
+           f"Share of the crossings of {window} per unit annulus area; the dotted line is a "
+           "uniform distribution over the nozzle section. Error bars: ± 1 binomial standard "
+           "error.", "concentration.png", plot_concentration, [exit_stats, jet_stats])  # fmt: skip
+    figure("Shares of regions 1–3 (paper Figs. 13b, 16)",
+           f"Share of the crossings of {window} in each region of the cross-section. Error "
+           "bars: ± 1 binomial standard error.", "region_shares.png", plot_region_shares,
+           {words("exit"): exit_stats, words("free_jet"): jet_stats})  # fmt: skip
+    figure("Radial velocity fluctuation u′/U_g,c and turbophoresis pseudo-gradient G* "
+           "(paper Eq. 21, Fig. 12)",
+           f"u′: RMS of the radial particle velocity per radial bin, {window}; U_g,c = "
+           f"{ugc:.0f} m/s, the gas centreline exit velocity ({core}); G* its derivative "
+           "(three-point formula). The dotted lines are the zone boundaries of the paper's "
+           f"reading. {errors}", "turbophoresis.png", plot_turbophoresis,
+           [exit_stats, jet_stats])  # fmt: skip
+    at_end = f"at the end of the run, t = {t_end * 1e3:.3g} ms"
+    figure("Gas velocity, Mach number, k and ε across the nozzle exit (paper Figs. 11, 17)",
+           f"The gas {at_end}: volume-weighted bin means (width R/7) over the two cell layers "
+           "around z = L; bins without a cell are left out.", "gas_exit.png", plot_gas_exit,
+           gas_exit, nozzle_radius=radius,
+           title=f"Gas across the nozzle exit {at_end}")  # fmt: skip
+    write_report(out / "report.md", summary, figures, title=f"aajet run: {case.case.name}",
+                 case=case)  # fmt: skip
     return summary

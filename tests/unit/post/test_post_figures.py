@@ -113,7 +113,7 @@ def test_axis_labels_carry_units_and_axes_have_data(results, name):
         assert a.has_data()
     for xl in xlabels:
         assert UNIT.search(xl), f"{name}: x label {xl!r} without unit"
-    assert any(a.get_legend() is not None for a in axes)
+    assert any(a.get_legend() is not None for a in axes) or fig.legends
 
 
 @pytest.mark.smoke
@@ -132,3 +132,73 @@ def test_each_plot_function_writes_a_png(results, tmp_path):
         data = p.read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     assert not list(tmp_path.rglob(".*.tmp"))
+
+
+def _texts(fig):
+    """Every title, axis label and legend text of a figure."""
+    out = [fig.get_suptitle()] if fig.get_suptitle() else []
+    for legend in fig.legends:
+        out += [t.get_text() for t in legend.get_texts()]
+    for a in fig.axes:
+        out += [a.get_title(), a.get_xlabel(), a.get_ylabel()]
+        legend = a.get_legend()
+        if legend is not None:
+            out += [t.get_text() for t in legend.get_texts()]
+    return [t for t in out if t]
+
+
+def _reference_lines(ax):
+    """axvline / axhline lines of an Axes: (line, 'v' or 'h', position)."""
+    out = []
+    for line in ax.get_lines():
+        x, y = np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+        if x.size == 2 and x[0] == x[1] and list(y) == [0.0, 1.0]:
+            out.append((line, "v", x[0]))
+        elif y.size == 2 and y[0] == y[1] and list(x) == [0.0, 1.0]:
+            out.append((line, "h", y[0]))
+    return out
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["axial", "theory", "radial_velocity", "concentration", "regions", "turbophoresis", "gas"],
+)
+def test_figures_read_as_a_paper_reader_expects(results, name):
+    """A title; no registry code name in any text; error bars explained where drawn; every
+    reference line labelled in the legend or annotated beside it."""
+    from aajet.post.names import WORDS
+
+    fig = builders(results)[name]()
+    texts = _texts(fig)
+    assert any(a.get_title() for a in fig.axes) or fig.get_suptitle(), f"{name}: no title"
+    for code in (k for k in WORDS if "_" in k):
+        assert not any(code in t for t in texts), f"{name}: code name {code!r} in {texts}"
+    has_error_bars = any(c.__class__.__name__ == "ErrorbarContainer"
+                         for a in fig.axes for c in a.containers)  # fmt: skip
+    if has_error_bars:
+        assert any("standard error" in t for t in texts), f"{name}: error bars unexplained"
+    # a reference line is explained by the legend entry of its style, or by a note beside it
+    labelled = {(str(line.get_color()), line.get_linestyle()) for a in fig.axes
+                for line in a.get_lines() if not line.get_label().startswith("_")}  # fmt: skip
+    for a in fig.axes:
+        notes = [t.xy for t in a.texts if hasattr(t, "xy")]
+        for line, kind, pos in _reference_lines(a):
+            annotated = any(abs(xy[0] - pos) < 1e-12 for xy in notes) if kind == "v" else False
+            style = (str(line.get_color()), line.get_linestyle())
+            assert style in labelled or annotated, (
+                f"{name}: unexplained reference line at {kind} = {pos}"
+            )
+
+
+def test_concentration_axis_fits_the_data(results):
+    """The radial axis ends one bin beyond the outermost crossing, at least at the wall."""
+    fig = concentration_figure([results["exit"]])
+    right = fig.axes[0].get_xlim()[1]
+    p = results["exit"]
+    last = np.flatnonzero(p.concentration.count > 0)[-1]
+    assert R * 1e3 <= right <= 1.02 * p.bins.edges[min(last + 2, p.bins.size)] * 1e3 + 1e-12
+    # the free-jet plane's bins reach 2 R; the axis follows the data, not the bins
+    jet = results["jet"]
+    fig = concentration_figure([jet])
+    last = np.flatnonzero(jet.concentration.count > 0)[-1]
+    assert fig.axes[0].get_xlim()[1] <= 1.02 * jet.bins.edges[min(last + 2, jet.bins.size)] * 1e3

@@ -111,7 +111,8 @@ def test_axial_csv_reads_back_exactly(tmp_path):
     back = read_axial_csv(write_axial_csv(tmp_path / "axial.csv", prof), axis_radius=7e-5,
                           snapshots=prof.snapshots, nozzle_length=prof.nozzle_length)  # fmt: skip
     for name in ("edges", "count", "axial_velocity_mean", "axial_velocity_std",
-                 "drag_magnitude_mean", "drag_axial_mean", "axis_count", "axis_velocity_mean"):  # fmt: skip
+                 "drag_magnitude_mean", "drag_axial_mean", "axis_count", "axis_velocity_mean",
+                 "axis_velocity_std"):  # fmt: skip
         np.testing.assert_array_equal(getattr(back, name), getattr(prof, name), err_msg=name)
     assert back.axis_radius == 7e-5 and back.snapshots == prof.snapshots
     (tmp_path / "bad.csv").write_text("z_m,count\n0.1,3\n")
@@ -134,4 +135,39 @@ def test_report_lists_run_key_numbers_tables_and_figures(planes, tmp_path):
     assert "| Mean axial particle velocity | m/s |" in text
     assert f"{100 * ex.regions.fraction[0]:.1f}" in text
     assert "| a | 1.235 |" in text
-    assert "5000" in text and math.isfinite(s["exit_plane"]["mean_axial_velocity"])
+    assert "5,000" in text and math.isfinite(s["exit_plane"]["mean_axial_velocity"])
+
+
+def test_report_values_carry_units_errors_and_not_evaluable_reasons(planes, disk_crossings,
+                                                                    tmp_path):  # fmt: skip
+    """Every key number has a unit column and, where it has one, its standard error at the
+    precision the error supports; an empty plane reads 'not evaluable' with the reason; the
+    opening names the case, operating point, mesh, coupling, command and total wall time."""
+    from aajet.config import load_case
+    from aajet.post.precision import with_error
+
+    ex, _ = planes
+    empty = plane_statistics(disk_crossings(50, R, seed=8), R, name="free_jet", z=7.5e-3,
+                             statistics_start=1.0, end_time=1.5)  # every crossing before 1 s
+    run = {"case": "quickstart", "status": "completed", "simulated_time_s": 4e-4,
+           "statistics_start_s": 2e-4, "steps": 8000, "wall_time_s": 100.0,
+           "coupled_wall_time_s": 80.0, "total_wall_time_s": 250.0, "sessions": 2,
+           "started": "2026-12-16T10:00:00+00:00", "command": "aajet run --resume",
+           "mesh_cells": 4820, "particles_injected": 393, "particles_in_domain": 146,
+           "particles_exited": 247, "air_mass_flow_rate": 8.144e-5}  # fmt: skip
+    s = build_summary(ex, empty, axial(), run=run)
+    text = write_report(tmp_path / "report.md", s, [], case=load_case("quickstart")).read_text()
+    for piece in ("`quickstart`: paper baseline", "0.7013 MPa absolute (0.600 MPa gauge)",
+                  "0.0400 g/s of 27.0 µm particles", "4,820 cells", "semi-resolved CFD-DEM, "
+                  "double cosine kernel", "Di Felice drag", "`aajet run --resume`",
+                  "4.2 min (250 s) in total over 2 sessions", "0.0814"):  # fmt: skip
+        assert piece in text, piece
+    mean = with_error(ex.mean_axial_velocity, ex.mean_axial_velocity_sem)
+    assert f"| Mean axial particle velocity | m/s | {mean} | not evaluable [1] |" in text
+    assert "±" in mean and len(mean.split(" ± ")[1].replace(".", "").lstrip("0")) == 2
+    assert "[1] free-jet section, Mean axial particle velocity: no crossing of " \
+        "this plane after the statistics start t = 1,000 ms (50 recorded, 50 before it)." in text
+    # the G* zones without data are not evaluable, never a failed match
+    assert "matches the paper: no" not in text
+    assert "| Axial bin width | mm | 0.100 |" in text
+    assert "centreline* means r′ < R/4" in text

@@ -40,8 +40,8 @@ def test_deviations_equal_the_imposed_factors_and_the_closest_run_is_named(two_r
     assert unres["exit_deviation_from_theory"] == pytest.approx(0.031, abs=1e-12)
     assert semi["free_jet_deviation_from_theory"] == pytest.approx(-0.004, abs=1e-12)
     assert result["closest_at_exit"] == "semi"
-    assert unres["coupling"] == "unresolved CFD-DEM (host_cell)"
-    assert semi["coupling"] == "semi-resolved CFD-DEM (double_cosine, κ = 3)"
+    assert unres["coupling"] == "unresolved CFD-DEM (host-cell averaging)"
+    assert semi["coupling"] == "semi-resolved CFD-DEM (double cosine kernel, κ = 3)"
     ref = centreline_from_case(load_case("zhu2021_baseline")).exit_particle_velocity
     assert semi["exit_theory_velocity_m_per_s"] == pytest.approx(ref, rel=1e-6)
 
@@ -105,4 +105,4 @@ def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_pat
 
 def test_coupling_label_of_the_gaussian_kernel():
     case = load_case("quickstart", ["coupling.kernel=gaussian", "coupling.support_factor=2.5"])
-    assert coupling_label(case) == "semi-resolved CFD-DEM (gaussian, κ = 2.5)"
+    assert coupling_label(case) == "semi-resolved CFD-DEM (Gaussian kernel, κ = 2.5)"

@@ -32,7 +32,9 @@ def test_from_run_carries_gas_and_particles_and_changes_the_mass_flow(tiny_run, 
     assert summary["run"]["particles_carried_over"] == carried
     assert summary["run"]["started_from"] == str(tiny_run.out)
     assert summary["simulated_time_s"] == pytest.approx(2e-6)  # the clock starts at 0
-    assert summary["particles_injected"] == summary["particles_in_domain"] + summary["particles_exited"]
+    assert summary["particles_injected"] == (
+        summary["particles_in_domain"] + summary["particles_exited"]
+    )
     # the new run's first particle file is the old run's last one: same ids, same positions
     last_old = read_pvd(tiny_run.out / "particles.pvd")[-1][1]
     first_new = read_pvd(out / "particles.pvd")[0][1]

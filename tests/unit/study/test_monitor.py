@@ -40,7 +40,8 @@ def _crossings(seed=3, n=400):
     r = R * np.sqrt(rng.random(n))
     phi = 2 * np.pi * rng.random(n)
     pos = np.column_stack([r * np.cos(phi), r * np.sin(phi), np.full(n, 7e-3)])
-    vel = np.column_stack([np.zeros(n), np.zeros(n), 95.0 * (1 - (r / R) ** 2) + rng.normal(0, 2, n)])
+    uz = 95.0 * (1 - (r / R) ** 2) + rng.normal(0, 2, n)
+    vel = np.column_stack([np.zeros(n), np.zeros(n), uz])
     time = np.linspace(0.0, 4e-4, n)
     return {"id": np.arange(n), "time": time, "position": pos, "velocity": vel,
             "direction": np.ones(n, dtype=np.int8)}  # fmt: skip

@@ -7,17 +7,18 @@ import json
 
 import numpy as np
 import pytest
+from tiny_run import TINY, run_cli
 
 from aajet import __version__
 from aajet.study.monitor import COLUMNS, read_monitor
-from tiny_run import TINY, run_cli
 
 
 def test_banner_comes_first_then_mesh_then_gas_then_the_monitor_lines(tiny_run):
     assert tiny_run.code == 0
     lines = tiny_run.stdout.splitlines()
-    assert lines[0] == (f"aajet {__version__}: case quickstart (paper baseline operating point "
-                        "(0.60 MPa, 0.04 g/s, 27 um alumina) on a 2.4x coarser mesh, 0.4 ms)")  # fmt: skip
+    assert lines[0] == (f"aajet {__version__}: case quickstart (paper baseline operating "
+                        "point (0.60 MPa, 0.04 g/s, 27 um alumina) on a 2.4x coarser mesh, "
+                        "0.4 ms)")  # fmt: skip
     assert lines[1] == f"  output folder: {tiny_run.out}"
     assert lines[2].startswith("  gas: steady state not cached (cache miss): solved first, at "
                                "most 8,000 iterations, then cached in ")  # fmt: skip
