@@ -15,8 +15,10 @@ from aajet.config import ConfigError
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "run_from_python.py"
 
-TINY = ['mesh.cell_size=["70 um","70 um","110 um"]', 'run.end_time="4 us"',
-        'run.statistics_start="1 us"', 'output.every="1 us"', 'output.fields_every="2 us"']  # fmt: skip
+TINY = [
+    'mesh.cell_size=["70 um","70 um","110 um"]', 'run.end_time="4 us"',
+    'run.statistics_start="1 us"', 'output.every="1 us"', 'output.fields_every="2 us"',
+]  # fmt: skip
 
 
 def test_the_api_is_exported_from_the_package():
