@@ -1,6 +1,6 @@
 """``aajet theory [CASE] [--set KEY=VALUE ...] [--json]``: the 1-D reference solution of a case.
 
-Evaluates the Fanno nozzle flow (``spec/physics.md`` §6) and the Li-type single-particle
+Evaluates the Fanno nozzle flow (``docs/physics.md`` §6) and the Li-type single-particle
 velocity model (§4) along the centreline, through the nozzle and the free jet, for the case's
 operating point, nozzle and particles (:func:`aajet.theory.centreline_from_case`, the curve of
 the run's ``figures/theory_comparison.png``). Prints a table, or with ``--json`` exactly one JSON
@@ -149,7 +149,8 @@ def theory_document(case: Case, solution: CentrelineVelocity) -> dict[str, Any]:
 def _print_table(label: str, doc: dict[str, Any]) -> None:
     """Print the scalars of ``doc`` as an aligned table in engineering units."""
     nozzle_mm = f"{doc['nozzle_diameter'] * 1e3:.3g} mm x {doc['nozzle_length'] * 1e3:.3g} mm"
-    print(f"{label}: 1-D theory, Fanno nozzle flow + Li-type particle model (spec §4, §6)")
+    print(f"{label}: 1-D theory, Fanno nozzle flow + Li-type particle model "
+          "(docs/physics.md §4, §6)")
     print(
         f"  nozzle {nozzle_mm}, p0 = {doc['inlet_total_pressure_absolute'] / 1e6:.4g} MPa "
         f"absolute, T0 = {doc['total_temperature']:.5g} K, ambient "

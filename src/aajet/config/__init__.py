@@ -1,6 +1,6 @@
 """Configuration layer: case files (TOML) to frozen, validated dataclasses (SI units).
 
-The top layer of ``aajet`` (see DESIGN.md, Layers): it imports nothing from the others. Units are
+The top layer of ``aajet``: it imports nothing from the others. Units are
 parsed here only.
 
 Public API

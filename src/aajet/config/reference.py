@@ -27,7 +27,7 @@ values on the command line with `--set SECTION.KEY=VALUE` (repeatable), for exam
 
 Unknown sections and keys, unknown model names, wrong units and out-of-range values are errors,
 reported all at once with the key, the value and what is allowed. Values marked ASSUMED are
-defaults the paper does not give (see `shared/spec/physics.md`)."""
+defaults the paper does not give (see `docs/physics.md`, §3)."""
 
 _UNITS_TEXT = """\
 A quantity is a plain number, taken in SI units (m, kg, s, K, Pa, ...), or a string of a number

@@ -1,6 +1,6 @@
 """Run outputs: VTK series for ParaView, CSV and JSON tables, HDF5 checkpoints, the run folder.
 
-Sits below the simulation layer (DESIGN.md, Layers) and works on plain arrays and mappings.
+Sits below the study layer and works on plain arrays and mappings.
 Every file is written atomically (:mod:`aajet.mesh.io.atomic`), so a crash never leaves a
 half-written output under its final name.
 

@@ -1,4 +1,4 @@
-"""The output folder of one run (DESIGN.md, "Outputs of a run"): its layout and file names.
+"""The output folder of one run (docs/user_guide.md, "The outputs of a run"): layout and names.
 
 ::
 

@@ -1,6 +1,6 @@
 """Radius search: the cells whose centres lie within a distance R of each point.
 
-This is the neighbourhood N_i of the semi-resolved coupling (spec/physics.md §2.1, §2.5):
+This is the neighbourhood N_i of the semi-resolved coupling (docs/physics.md §2.1, §2.5):
 all cells j with |x_p − r_j| ≤ R, R = κd. Cell centres are binned once into a uniform grid of
 cubic bins (:class:`CellCentreGrid`); a query scans the bins overlapping the cube [x − R, x + R]
 and keeps the centres with |x − r_j|² ≤ R². Two Numba passes (count, then fill) build the CSR

@@ -1,4 +1,4 @@
-"""aajet.post: statistics, tables, figures and report of a run (DESIGN.md, Layers; paper §4.3–4.4).
+"""aajet.post: statistics, tables, figures and report of a run (paper §4.3–4.4; physics.md §11).
 
 Typical use by the run driver::
 

@@ -3,8 +3,8 @@
 Paper §4.3 (Zhu et al. 2021, Figs. 10, 12, 13): the particles passing a jet cross-section are
 accumulated over the run; per radial annulus the mean axial velocity (with a polynomial fit), the
 number concentration, the shares of regions 1–3 and the turbophoresis pseudo-gradient G* are
-reported. Crossings before ``statistics_start`` (default 0.3 ms, spec §7: about two nozzle transit
-times) are discarded as start-up transient.
+reported. Crossings before ``statistics_start`` (default 0.3 ms, docs/physics.md §7: about two
+nozzle transit times) are discarded as start-up transient.
 
 Input: the columns of :class:`aajet.dem.records.PlaneRecorder` — ``id`` (int64), ``time`` [s],
 ``position`` (n, 3) [m], ``velocity`` (n, 3) [m/s] and optionally ``direction`` (±1); the jet
@@ -38,7 +38,7 @@ from aajet.post.turbophoresis import Turbophoresis, radial_velocity, turbophores
 
 logger = logging.getLogger(__name__)
 
-#: Default start of the statistics window [s] (spec §7).
+#: Default start of the statistics window [s] (docs/physics.md §7).
 STATISTICS_START = 0.3e-3
 #: Radius, as a fraction of R, inside which the centreline velocity is averaged
 #: (:mod:`aajet.post.centreline`).

@@ -4,7 +4,7 @@ The paper (Zhu et al. 2021, §4.3, Figs. 10 and 13) divides the nozzle-exit and 
 into annuli by the radial distance r′ = √(x² + y²) from the jet axis, reports the mean axial
 particle velocity per annulus with a polynomial fit, the particle number concentration per
 annulus, and the share of particles in three regions: region 1 r′ < 0.05 mm, region 2
-0.05 ≤ r′ < 0.10 mm, region 3 r′ ≥ 0.10 mm for the 0.28 mm nozzle (spec/physics.md §3.1). For
+0.05 ≤ r′ < 0.10 mm, region 3 r′ ≥ 0.10 mm for the 0.28 mm nozzle (docs/physics.md §3.1). For
 other nozzles every radius here scales with the nozzle radius R (0.05 mm → 0.05/0.14 R).
 
 Default bins: width R/14 (10 µm for the 0.28 mm nozzle), so that the region boundaries

@@ -13,8 +13,9 @@ and G*_i is the derivative on the bin centres: the three-point formula exact for
 (central differences on uniform bins), one-sided at the ends and next to empty bins.
 
 Standard errors (crossings taken as independent samples): the population variance m₂ = u′² of
-n samples has Var(m₂) ≈ (m₄ − m₂²)/n, m₄ the fourth central moment (e.g. Kendall & Stuart,
-*The Advanced Theory of Statistics* 1, §10.5), so SE[(u′/U_g,c)²] = √((m₄ − m₂²)/n) / U_g,c²;
+n samples has Var(m₂) ≈ (m₄ − m₂²)/n, m₄ the fourth central moment (the large-sample error
+of a moment; e.g. Kendall & Stuart, *The Advanced Theory of Statistics* 1, ch. 10), so
+SE[(u′/U_g,c)²] = √((m₄ − m₂²)/n) / U_g,c²;
 G*_i is a linear combination Σ_k c_k (u′/U_g,c)²_k of independent bins, so
 SE(G*_i) = √(Σ_k c_k² SE_k²).
 

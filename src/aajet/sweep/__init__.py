@@ -1,4 +1,4 @@
-"""Parameter studies on Dask: ``aajet sweep SWEEP.toml`` (DESIGN.md, Layers; issue 7 item 4).
+"""Parameter studies on Dask: ``aajet sweep SWEEP.toml``.
 
 A sweep file names a base case and the case-file keys to vary (a grid or zipped lists). Every
 generated case is validated before any work, then run as an independent Dask task, into its own

@@ -3,7 +3,7 @@
 The nozzle is fed isentropically from the stagnation state (p₀, T₀) to the entry Mach number
 M₁, then follows the Fanno line over its length L with the Darcy friction factor of a smooth
 pipe (Colebrook) at Re = G d/μ. It is choked when the sonic exit pressure p* is at least the
-ambient pressure. This is the model of ``spec/physics.md`` §6 (entry losses and particle loading
+ambient pressure. This is the model of ``docs/physics.md`` §6 (entry losses and particle loading
 ignored, so the air mass flow is an upper estimate); the fully expanded jet follows from the
 exit total pressure.
 

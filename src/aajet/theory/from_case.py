@@ -2,7 +2,7 @@
 
 One mapping from a :class:`aajet.config.Case` to the inputs of
 :func:`aajet.theory.particle_velocity.centreline_velocity`, shared by the run pipeline (the
-theory-comparison figure) and ``aajet theory``. The model is that of ``spec/physics.md`` §4 and §6:
+theory-comparison figure) and ``aajet theory``. The model is that of ``docs/physics.md`` §4 and §6:
 a straight nozzle of the case's ``mesh.nozzle_diameter`` and ``mesh.nozzle_length``, fed from the
 absolute inlet total pressure, and a single particle of ``particles.diameter`` (no loading).
 """
@@ -53,7 +53,7 @@ def theory_inputs(case: Case) -> dict[str, float]:
 
 
 def centreline_from_case(case: Case) -> CentrelineVelocity:
-    """The 1-D centreline solution (spec §4) for the operating point, nozzle and particles.
+    """The 1-D centreline solution (docs/physics.md §4) for the case's operating point.
 
     Parameters
     ----------

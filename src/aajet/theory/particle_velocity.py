@@ -1,6 +1,6 @@
 """Li-type one-dimensional particle-velocity model of a micro-abrasive air jet.
 
-Reconstruction of Li, Wang & Fan (2009) as specified in ``spec/physics.md`` §4 (the paper's
+Reconstruction of Li, Wang & Fan (2009) as specified in ``docs/physics.md`` §4 (the paper's
 reference "theory" curve, Figs. 5–6): the gas follows the Fanno line through the straight nozzle
 (:mod:`aajet.theory.fanno`); a single particle (ε = 1, no loading) is accelerated segment by
 segment with constant acceleration per segment,
@@ -13,8 +13,8 @@ The radial profile is the corrected Eq. 20 of the paper,
 
     U_p(x, z) = U_p(0, z) exp[−ln 2 (x / b(z))²],   b(z) = d_n/2 + z tan(θ_A/2).
 
-ASSUMED parts (spec §4): the Fanno gas model, the free-jet core length (6 d_n) and decay law,
-the squared Gaussian argument and b(z).
+ASSUMED parts (docs/physics.md §4): the Fanno gas model, the free-jet core length (6 d_n) and
+decay law, the squared Gaussian argument and b(z).
 """
 
 from __future__ import annotations
@@ -123,7 +123,7 @@ def centreline_velocity(
     gamma: float = 1.4,
     gas_constant: float = 287.05,
 ) -> CentrelineVelocity:
-    """Centreline particle velocity of the 1-D model (spec §4) through nozzle and free jet.
+    """Centreline particle velocity of the 1-D model (docs/physics.md §4), nozzle and free jet.
 
     Parameters
     ----------
@@ -142,14 +142,15 @@ def centreline_velocity(
     free_jet_length : float
         Distance downstream of the exit to integrate [m].
     segments : int
-        Number of nozzle segments (≥ 200, spec §4); the free jet uses segments of the same length.
+        Number of nozzle segments (≥ 200, docs/physics.md §4); the free jet uses segments of
+        the same length.
     core_length_ratio : float
         Potential-core length of the free jet in nozzle diameters.
     drag_law : {"dallavalle", "schiller_naumann"}
         Single-sphere drag coefficient.
     """
     if segments < 200:
-        raise ValueError(f"segments = {segments}: at least 200 are needed (spec §4)")
+        raise ValueError(f"segments = {segments}: at least 200 are needed (docs/physics.md §4)")
     if drag_law not in DRAG_LAWS:
         raise ValueError(f"drag_law = {drag_law!r}; allowed: {sorted(DRAG_LAWS)}")
     cd_of = DRAG_LAWS[drag_law]
