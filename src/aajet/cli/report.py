@@ -60,12 +60,18 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(to_json_value(result), indent=2))
         return EXIT_OK
+    from aajet.post.precision import with_error
+
     for row in result["rows"]:
         dev = row["exit_deviation_from_theory"]
-        theory = f"theory {row['exit_theory_velocity_m_per_s']:.2f} m/s"
+        ref = row["exit_theory_velocity_m_per_s"]
+        theory = f"theory {ref:.1f} m/s"
         if math.isfinite(dev):
-            u_c = row["exit_centerline_velocity_m_per_s"]
-            print(f"{row['run']}: exit centreline {u_c:.2f} m/s, {theory} ({100 * dev:+.2f} %)")
+            sem = row["exit_centerline_velocity_sem_m_per_s"]
+            u_c = with_error(row["exit_centerline_velocity_m_per_s"], sem, "m/s")
+            deviation = with_error(100 * dev, 100 * sem / ref if ref else None, "%", signed=True)
+            print(f"{row['run']}: exit centreline (r′ < R/4) {u_c}, {theory}, deviation "
+                  f"{deviation}")  # fmt: skip
         else:
             print(f"{row['run']}: no centreline crossings of the exit plane; {theory}")
     if result["closest_at_exit"]:

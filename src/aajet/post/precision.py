@@ -52,7 +52,9 @@ def decimals_of(error: float, digits: int = ERROR_DIGITS) -> int:
     return digits - 1 - math.floor(math.log10(abs(error)))
 
 
-def with_error(value: Any, error: Any = None, unit: str = "", scale: float = 1.0) -> str:
+def with_error(
+    value: Any, error: Any = None, unit: str = "", scale: float = 1.0, signed: bool = False
+) -> str:
     """``'94.31 ± 0.84 m/s'``: value and standard error, both × ``scale``, rounded together.
 
     Parameters
@@ -64,7 +66,16 @@ def with_error(value: Any, error: Any = None, unit: str = "", scale: float = 1.0
         Appended after a space (none when empty).
     scale : float
         Display factor (e.g. 1e3 for m → mm).
+    signed : bool
+        Write a ``+`` before a positive value (deviations).
     """
+    text = _with_error(value, error, unit, scale)
+    if signed and _finite(value) and float(value) > 0.0:
+        return "+" + text
+    return text
+
+
+def _with_error(value: Any, error: Any, unit: str, scale: float) -> str:
     suffix = f" {unit}" if unit else ""
     if not _finite(value):
         return NOT_EVALUABLE

@@ -35,6 +35,7 @@ from aajet.post import AxialProfile, centreline_comparison_figure, read_axial_cs
 from aajet.post.centreline import centreline_radius
 from aajet.post.figure_style import save_figure
 from aajet.post.names import words
+from aajet.post.precision import significant, with_error
 from aajet.post.report import markdown_table
 from aajet.theory import CentrelineVelocity, centreline_from_case, theory_inputs
 
@@ -198,14 +199,17 @@ def _theory_groups(runs: Sequence[RunRecord]) -> tuple[list[CentrelineVelocity],
     return solutions, group
 
 
-def _pct(x: float) -> str:
-    return f"{100.0 * x:+.2f} %" if math.isfinite(x) else "–"
+def _pct(x: float, sem: float = math.nan) -> str:
+    """A deviation in %, with its standard error when known ('not evaluable' if missing)."""
+    return with_error(100.0 * x, 100.0 * sem if math.isfinite(sem) else None, "%", signed=True)
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b and math.isfinite(b) else math.nan
 
 
 def _velocity(value: float, sem: float) -> str:
-    if not math.isfinite(value):
-        return "–"
-    return f"{value:.2f} ± {sem:.2f}" if math.isfinite(sem) else f"{value:.2f}"
+    return with_error(value, sem if math.isfinite(sem) else None)
 
 
 def closest_at_exit(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
@@ -234,15 +238,17 @@ def _markdown(
                 f"{row[f'{p}_crossings']} ({row[f'{p}_centerline_crossings']})",
                 _velocity(row[f"{p}_centerline_velocity_m_per_s"],
                           row[f"{p}_centerline_velocity_sem_m_per_s"]),
-                row[f"{p}_theory_velocity_m_per_s"],
-                _pct(row[f"{p}_deviation_from_theory"]),
-                row[f"{p}_mean_velocity_m_per_s"],
+                significant(row[f"{p}_theory_velocity_m_per_s"], 4),
+                _pct(row[f"{p}_deviation_from_theory"],
+                     _ratio(row[f"{p}_centerline_velocity_sem_m_per_s"],
+                            row[f"{p}_theory_velocity_m_per_s"])),
+                significant(row[f"{p}_mean_velocity_m_per_s"], 4),
             ])  # fmt: skip
     lines = [
         "# aajet report: runs against the 1-D theory",
         "",
         "Centreline particle velocity u_c: mean axial velocity of the crossings with "
-        "r′ < centerline_radius (± its standard error, crossings taken as independent). "
+        "r′ < R/4, R the nozzle radius (± its standard error, crossings taken as independent). "
         "Theory: the Fanno nozzle and the Li-type particle model of each run's case "
         "(`aajet theory`), at the plane's z. Deviation = (simulated − theory) / theory.",
         "",

@@ -56,7 +56,8 @@ def test_files_are_written_and_read_back(two_runs, tmp_path):
     np.testing.assert_allclose(table["exit_deviation_from_theory"], [-0.004, 0.031], atol=1e-12)
     text = (out / "comparison.md").read_text()
     assert "Closest to the theory at the nozzle exit: **semi**" in text
-    assert "-0.40 %" in text and "+3.10 %" in text
+    # the deviations with their standard errors, SE(u_c)/u_theory = 0.1 m/s / 92.8 m/s
+    assert "-0.40 ± 0.11 %" in text and "+3.10 ± 0.11 %" in text
     assert "![centreline](figures/centreline_comparison.png)" in text
 
 
@@ -92,7 +93,8 @@ def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_pat
     out = tmp_path / "cli"
     assert main(["report", *map(str, two_runs), "--out", str(out)]) == EXIT_OK
     text = capsys.readouterr().out
-    assert "closest to the theory at the exit: semi" in text and "(+3.10 %)" in text
+    assert "closest to the theory at the exit: semi" in text
+    assert "deviation +3.10 ± 0.11 %" in text
     assert (out / "comparison.md").is_file()
     assert main(["report", *map(str, two_runs), "--json", "--out", str(out)]) == EXIT_OK
     doc = json.loads(capsys.readouterr().out)
