@@ -4,6 +4,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 import aajet
 
 
@@ -31,3 +33,13 @@ def test_the_banner_names_the_compilation_only_when_it_comes(tmp_path):
     for compiled, shown in ((False, True), (True, False), (None, False)):
         banner = RunBanner(case.name, "", tmp_path, None, None, "x", compiled)
         assert (line in banner.lines()) is shown
+
+
+@pytest.mark.smoke
+def test_compiling_the_gas_kernels_runs_two_iterations_on_a_throw_away_model():
+    from aajet.config import load_case
+    from aajet.mesh import build_mesh
+    from aajet.study.kernels import compile_gas_kernels
+
+    case = load_case(None, ['mesh.cell_size=["70 um","70 um","110 um"]'])
+    assert compile_gas_kernels(case, build_mesh(case.mesh)) > 0.0
