@@ -181,6 +181,9 @@ def comparison_rows(
             # δ = (u_sim − u_theory) / u_theory
             row[f"{prefix}_deviation_from_theory"] = (sim - ref) / ref if ref else math.nan
             row[f"{prefix}_mean_velocity_m_per_s"] = _number(plane.get("mean_axial_velocity"))
+            row[f"{prefix}_mean_velocity_sem_m_per_s"] = _number(
+                plane.get("mean_axial_velocity_sem")
+            )
         rows.append(row)
     return rows
 
@@ -242,7 +245,8 @@ def _markdown(
                 _pct(row[f"{p}_deviation_from_theory"],
                      _ratio(row[f"{p}_centerline_velocity_sem_m_per_s"],
                             row[f"{p}_theory_velocity_m_per_s"])),
-                significant(row[f"{p}_mean_velocity_m_per_s"], 4),
+                _velocity(row[f"{p}_mean_velocity_m_per_s"],
+                          row[f"{p}_mean_velocity_sem_m_per_s"]),
             ])  # fmt: skip
     lines = [
         "# aajet report: runs against the 1-D theory",
