@@ -10,6 +10,17 @@ output directory) ``fields/gas_steady.vtu`` + ``fields/gas.pvd``, ``statistics/
 gas_centerline.csv``, ``statistics/gas_exit_profile.csv``, ``statistics/gas_summary.json`` and
 ``case.resolved.toml``.
 
+With ``--from RUN_DIR``: start the coupled run of the case at t = 0 from the final state (gas
+and particles) of another run folder, e.g. to change the abrasive mass flow rate of a developed
+jet (same mesh and gas settings; :mod:`aajet.study.from_run`). A completed run with checkpoints
+on ends with a checkpoint of its final state, the one ``--from`` reads; DIR is a new run folder
+(one holding checkpoints needs ``--overwrite``, as for any run from t = 0).
+
+Before any work a banner names the case, the output folder, the gas source (cache hit or miss)
+and whether the Numba kernels are compiled first; then the mesh size and the end of the gas
+stage (criterion met, iterations). With ``--no-progress`` there are no bars, and every row of
+``statistics/monitor.csv`` is printed as one line instead.
+
 With ``--resume``: continue the run of the case in DIR from its newest valid checkpoint
 (``DIR/checkpoints/``, written every ``output.checkpoint_every`` of simulated time, on a
 failure, on Ctrl-C and SIGTERM; or, before the coupled run, the steady gas solve's in
@@ -89,6 +100,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--overwrite", action="store_true",
         help="delete the checkpoints of an earlier run in DIR and start again from t = 0",
     )  # fmt: skip
+    parser.add_argument(
+        "--from", dest="from_run", metavar="RUN_DIR", default=None,
+        help="start at t = 0 from the final state (gas and particles) of the run in RUN_DIR "
+        "(same mesh and gas settings)",
+    )  # fmt: skip
     parser.set_defaults(func=run)
 
 
@@ -100,6 +116,10 @@ def run(args: argparse.Namespace) -> int:
     from aajet.io.checkpoint import CheckpointError
     from aajet.simulation import SimulationError
 
+    if args.from_run and (args.resume or args.gas_only):
+        other = "--resume" if args.resume else "--gas-only"
+        print(f"aajet run: --from starts a new coupled run; not with {other}", file=sys.stderr)
+        return EXIT_INVALID_INPUT
     try:
         _check_folder_option("--gas-cache", args.gas_cache)
         if args.gas_only:
@@ -113,7 +133,9 @@ def run(args: argparse.Namespace) -> int:
 
             summary = run_case(
                 case, out, args.gas_cache, progress, args.max_iterations, resume=args.resume,
-                overwrite=args.overwrite,
+                overwrite=args.overwrite, from_run=args.from_run,
+                reporter=_Printer(monitor_lines=not progress),
+                command=getattr(args, "command_line", None),
             )  # fmt: skip
             _print_run_summary(summary, out)
     except ConfigError as error:
@@ -123,7 +145,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"aajet run: the run failed: {error}; outputs so far are in {out}", file=sys.stderr)
         return EXIT_FAILURE
     except CheckpointError as error:
-        print(f"aajet run: cannot resume: {error}", file=sys.stderr)
+        what = "cannot start from that run" if args.from_run else "cannot resume"
+        print(f"aajet run: {what}: {error}", file=sys.stderr)
         return EXIT_INVALID_INPUT
     except KeyboardInterrupt as error:
         text = str(error) or f"interrupted; continue with 'aajet run CASE --resume --out {out}'"
@@ -144,6 +167,27 @@ def _check_folder_option(option: str, value: str | None) -> None:
             "exists and is not a folder", key=option, value=value,
             allowed="a folder (created if missing), not an existing file",
         )  # fmt: skip
+
+
+class _Printer:
+    """Prints what the run reports: banner, mesh and gas lines, monitor rows (if asked)."""
+
+    def __init__(self, monitor_lines: bool) -> None:
+        self.monitor_lines = monitor_lines
+
+    def __call__(self, event: str, data: Any) -> None:
+        if event == "banner":
+            text = "\n".join(data.lines())
+        elif event == "monitor":
+            if not self.monitor_lines:
+                return
+            from aajet.study.monitor import monitor_line
+
+            text = "  " + monitor_line(data)
+        else:
+            text = data.get("text", "")
+        if text:
+            print(text, flush=True)
 
 
 def run_gas_only(
@@ -201,26 +245,35 @@ def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
     print(f"  results in {out}")
 
 
-def _fmt(value: Any, scale: float = 1.0, digits: int = 1) -> str:
-    return "n/a" if value is None else f"{value * scale:.{digits}f}"
-
-
 def _print_run_summary(s: dict[str, Any], out: Path) -> None:
+    from aajet.post.names import words
+    from aajet.post.precision import with_error
+
+    run = s.get("run") or {}
+    total = run.get("total_wall_time_s", s["wall_time_s"])
+    sessions = run.get("sessions", 1)
     print(
         f"run {s['status']}: {s['simulated_time_s'] * 1e3:.3f} ms simulated in "
-        f"{s['wall_time_s']:.0f} s; particles injected {s['particles_injected']}, in the "
-        f"domain {s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
+        f"{s['wall_time_s']:.0f} s"
+        + (f" ({total:.0f} s over {sessions} sessions)" if sessions and sessions > 1 else "")
+        + f"; particles injected {s['particles_injected']}, in the domain "
+        f"{s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
         f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s"
     )
     for plane in ("exit_plane", "free_jet_plane"):
         p = s.get(plane)
         if not p:
             continue
-        shares = ", ".join(_fmt(x, 100, 0) for x in p["region_shares"])
+        shares = ", ".join(with_error(f, e, scale=100.0) for f, e in
+                           zip(p["region_shares"], p.get("region_shares_sem") or [None] * 3,
+                               strict=True))  # fmt: skip
+        mean = with_error(p["mean_axial_velocity"], p.get("mean_axial_velocity_sem"), "m/s")
+        core = with_error(p["centerline_axial_velocity"], p.get("centerline_axial_velocity_sem"),
+                          "m/s")  # fmt: skip
+        gstar = with_error(p["gstar_max"], p.get("gstar_max_sem"), "1/m")
         print(
-            f"  {plane.replace('_', ' ')}: {p['crossings']} crossings, mean axial velocity "
-            f"{_fmt(p['mean_axial_velocity'])} m/s, centreline "
-            f"{_fmt(p['centerline_axial_velocity'])} m/s, regions 1/2/3 {shares} %, "
-            f"G*max {_fmt(p['gstar_max'], 1, 3)} 1/m"
+            f"  {words(plane)}: {p['crossings']} crossings; mean axial velocity {mean}, "
+            f"centreline (r′ < R/4, {p.get('centerline_crossings', 0)} crossings) {core}; "
+            f"regions 1/2/3 {shares} %; G*max {gstar}"
         )
     print(f"  report: {out / 'report.md'}")

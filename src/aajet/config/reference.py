@@ -29,7 +29,7 @@ values on the command line with `--set SECTION.KEY=VALUE` (repeatable), for exam
 
 Unknown sections and keys, unknown model names, wrong units and out-of-range values are errors,
 reported all at once with the key, the value and what is allowed. Values marked ASSUMED are
-defaults the paper does not give (see `shared/spec/physics.md`)."""
+defaults the paper does not give (see `docs/physics.md`, §3)."""
 
 _UNITS_TEXT = """\
 A quantity is a string of a number and a unit: `"0.6 MPa"`, `"87 psi"`, `"27 um"`, `"27 µm"`,

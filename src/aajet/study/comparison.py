@@ -32,7 +32,10 @@ from aajet.io.csv_table import write_csv
 from aajet.io.json_file import read_json, write_json
 from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post import AxialProfile, centreline_comparison_figure, read_axial_csv
+from aajet.post.centreline import centreline_radius
 from aajet.post.figure_style import save_figure
+from aajet.post.names import words
+from aajet.post.precision import significant, with_error
 from aajet.post.report import markdown_table
 from aajet.theory import CentrelineVelocity, centreline_from_case, theory_inputs
 
@@ -67,12 +70,12 @@ class RunRecord:
 
 
 def coupling_label(case: Case) -> str:
-    """'semi-resolved CFD-DEM (double_cosine, κ = 3)' / 'unresolved CFD-DEM (host_cell)'."""
+    """'semi-resolved CFD-DEM (double cosine kernel, κ = 3)' / 'unresolved CFD-DEM (host-cell
+    averaging)': the coupling in the words of :mod:`aajet.post.names`."""
     c = case.coupling
-    method = c.method.replace("_", "-")
     if c.method == "unresolved":
-        return f"{method} CFD-DEM ({c.kernel})"
-    return f"{method} CFD-DEM ({c.kernel}, κ = {c.support_factor:g})"
+        return f"{words(c.method)} ({words(c.kernel)})"
+    return f"{words(c.method)} ({words(c.kernel)}, κ = {c.support_factor:g})"
 
 
 #: Sections whose keys never distinguish runs in a legend (names, descriptions, output folders).
@@ -126,7 +129,7 @@ def read_run(path: str | Path) -> RunRecord:
     radius = 0.5 * float(case.mesh.nozzle_diameter)
     axial = read_axial_csv(
         path / "statistics" / "axial.csv",
-        axis_radius=float(axial_info.get("axis_radius_m") or 0.5 * radius),
+        axis_radius=float(axial_info.get("axis_radius_m") or centreline_radius(radius)),
         snapshots=int(axial_info.get("snapshots") or 0),
         nozzle_length=float(case.mesh.nozzle_length),
         statistics_start=float(case.run.statistics_start),
@@ -178,6 +181,9 @@ def comparison_rows(
             # δ = (u_sim − u_theory) / u_theory
             row[f"{prefix}_deviation_from_theory"] = (sim - ref) / ref if ref else math.nan
             row[f"{prefix}_mean_velocity_m_per_s"] = _number(plane.get("mean_axial_velocity"))
+            row[f"{prefix}_mean_velocity_sem_m_per_s"] = _number(
+                plane.get("mean_axial_velocity_sem")
+            )
         rows.append(row)
     return rows
 
@@ -196,14 +202,17 @@ def _theory_groups(runs: Sequence[RunRecord]) -> tuple[list[CentrelineVelocity],
     return solutions, group
 
 
-def _pct(x: float) -> str:
-    return f"{100.0 * x:+.2f} %" if math.isfinite(x) else "–"
+def _pct(x: float, sem: float = math.nan) -> str:
+    """A deviation in %, with its standard error when known ('not evaluable' if missing)."""
+    return with_error(100.0 * x, 100.0 * sem if math.isfinite(sem) else None, "%", signed=True)
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b and math.isfinite(b) else math.nan
 
 
 def _velocity(value: float, sem: float) -> str:
-    if not math.isfinite(value):
-        return "–"
-    return f"{value:.2f} ± {sem:.2f}" if math.isfinite(sem) else f"{value:.2f}"
+    return with_error(value, sem if math.isfinite(sem) else None)
 
 
 def closest_at_exit(rows: Sequence[dict[str, Any]]) -> dict[str, Any] | None:
@@ -232,15 +241,18 @@ def _markdown(
                 f"{row[f'{p}_crossings']} ({row[f'{p}_centerline_crossings']})",
                 _velocity(row[f"{p}_centerline_velocity_m_per_s"],
                           row[f"{p}_centerline_velocity_sem_m_per_s"]),
-                row[f"{p}_theory_velocity_m_per_s"],
-                _pct(row[f"{p}_deviation_from_theory"]),
-                row[f"{p}_mean_velocity_m_per_s"],
+                significant(row[f"{p}_theory_velocity_m_per_s"], 4),
+                _pct(row[f"{p}_deviation_from_theory"],
+                     _ratio(row[f"{p}_centerline_velocity_sem_m_per_s"],
+                            row[f"{p}_theory_velocity_m_per_s"])),
+                _velocity(row[f"{p}_mean_velocity_m_per_s"],
+                          row[f"{p}_mean_velocity_sem_m_per_s"]),
             ])  # fmt: skip
     lines = [
         "# aajet report: runs against the 1-D theory",
         "",
         "Centreline particle velocity u_c: mean axial velocity of the crossings with "
-        "r′ < centerline_radius (± its standard error, crossings taken as independent). "
+        "r′ < R/4, R the nozzle radius (± its standard error, crossings taken as independent). "
         "Theory: the Fanno nozzle and the Li-type particle model of each run's case "
         "(`aajet theory`), at the plane's z. Deviation = (simulated − theory) / theory.",
         "",
@@ -255,7 +267,7 @@ def _markdown(
         ]
     lines += ["## Runs", ""]
     lines += [f"{i + 1}. `{r.path}`: case {r.case.case.name}, {coupling_label(r.case)}, "
-              f"drag {r.case.coupling.drag}" for i, r in enumerate(runs)]  # fmt: skip
+              f"{words(r.case.coupling.drag)}" for i, r in enumerate(runs)]  # fmt: skip
     if figure:
         lines += ["", "## Centreline particle velocity", "", f"![centreline]({figure})"]
     return "\n".join(lines) + "\n"

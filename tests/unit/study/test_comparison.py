@@ -40,8 +40,8 @@ def test_deviations_equal_the_imposed_factors_and_the_closest_run_is_named(two_r
     assert unres["exit_deviation_from_theory"] == pytest.approx(0.031, abs=1e-12)
     assert semi["free_jet_deviation_from_theory"] == pytest.approx(-0.004, abs=1e-12)
     assert result["closest_at_exit"] == "semi"
-    assert unres["coupling"] == "unresolved CFD-DEM (host_cell)"
-    assert semi["coupling"] == "semi-resolved CFD-DEM (double_cosine, κ = 3)"
+    assert unres["coupling"] == "unresolved CFD-DEM (host-cell averaging)"
+    assert semi["coupling"] == "semi-resolved CFD-DEM (double cosine kernel, κ = 3)"
     ref = centreline_from_case(load_case("zhu2021_baseline")).exit_particle_velocity
     assert semi["exit_theory_velocity_m_per_s"] == pytest.approx(ref, rel=1e-6)
 
@@ -56,7 +56,8 @@ def test_files_are_written_and_read_back(two_runs, tmp_path):
     np.testing.assert_allclose(table["exit_deviation_from_theory"], [-0.004, 0.031], atol=1e-12)
     text = (out / "comparison.md").read_text()
     assert "Closest to the theory at the nozzle exit: **semi**" in text
-    assert "-0.40 %" in text and "+3.10 %" in text
+    # the deviations with their standard errors, SE(u_c)/u_theory = 0.1 m/s / 92.8 m/s
+    assert "-0.40 ± 0.11 %" in text and "+3.10 ± 0.11 %" in text
     assert "![centreline](figures/centreline_comparison.png)" in text
 
 
@@ -69,7 +70,8 @@ def test_read_run_restores_the_axial_profile(two_runs):
     mean = np.bincount(idx, weights=u, minlength=n.size) / np.maximum(n, 1)
     np.testing.assert_array_equal(run.axial.axis_count, n)
     np.testing.assert_allclose(run.axial.axis_velocity_mean[n > 0], mean[n > 0], rtol=1e-12)
-    assert run.axial.nozzle_length == 7e-3 and run.axial.axis_radius == pytest.approx(0.07e-3)
+    # the centreline core r′ < R/4 (aajet.post.centreline) of the 0.14 mm radius
+    assert run.axial.nozzle_length == 7e-3 and run.axial.axis_radius == pytest.approx(0.035e-3)
 
 
 def test_different_operating_points_get_their_own_theory(tmp_path):
@@ -91,7 +93,8 @@ def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_pat
     out = tmp_path / "cli"
     assert main(["report", *map(str, two_runs), "--out", str(out)]) == EXIT_OK
     text = capsys.readouterr().out
-    assert "closest to the theory at the exit: semi" in text and "(+3.10 %)" in text
+    assert "closest to the theory at the exit: semi" in text
+    assert "deviation +3.10 ± 0.11 %" in text
     assert (out / "comparison.md").is_file()
     assert main(["report", *map(str, two_runs), "--json", "--out", str(out)]) == EXIT_OK
     doc = json.loads(capsys.readouterr().out)
@@ -104,4 +107,4 @@ def test_cli_report_prints_writes_and_rejects_a_non_run_folder(two_runs, tmp_pat
 
 def test_coupling_label_of_the_gaussian_kernel():
     case = load_case("quickstart", ["coupling.kernel=gaussian", "coupling.support_factor=2.5"])
-    assert coupling_label(case) == "semi-resolved CFD-DEM (gaussian, κ = 2.5)"
+    assert coupling_label(case) == "semi-resolved CFD-DEM (Gaussian kernel, κ = 2.5)"
