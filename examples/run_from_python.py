@@ -6,6 +6,7 @@ flow) with half the abrasive mass flow rate, 0.02 g/s instead of 0.04 g/s. About
 
     python examples/run_from_python.py                  # into results/example_lower_flow
     python examples/run_from_python.py --out /tmp/run --set 'run.end_time="0.3 ms"'
+    python examples/run_from_python.py --overwrite      # again, replacing the earlier run
 
 ``--set`` takes further settings as ``aajet run --set`` does (the test suite runs this script
 on a tiny mesh for a few microseconds). docs/user_guide.md, "Python API", describes the
@@ -28,6 +29,9 @@ def main(argv: Sequence[str] | None = None) -> aajet.RunResult:
                         metavar="KEY=VALUE", help="further settings, as aajet run --set")
     parser.add_argument("--max-gas-iterations", type=int, default=None,
                         help="limit of the steady gas solve (default: the case's)")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an earlier run in --out (a folder holding its checkpoints "
+                        "is refused otherwise)")
     args = parser.parse_args(argv)
 
     # 1. load a bundled case (or a .toml file) and change a setting (units as in case files)
@@ -38,7 +42,8 @@ def main(argv: Sequence[str] | None = None) -> aajet.RunResult:
     print(f"case: {case.summary()}")
 
     # 2. run it: mesh, steady gas (cached), coupled run, statistics, figures, report
-    result = aajet.run_case(case, args.out, max_gas_iterations=args.max_gas_iterations)
+    result = aajet.run_case(case, args.out, overwrite=args.overwrite,
+                            max_gas_iterations=args.max_gas_iterations)
 
     # 3. read the statistics: summary.json (SI units) and the tables of statistics/
     s = result.summary

@@ -74,8 +74,9 @@ def with_settings(case: Case, settings: Settings) -> Case:
         The case to start from (:func:`load_case`).
     settings : mapping or sequence of str
         ``{"section.key": value}`` with values as in a case file (unit strings such as
-        ``"0.02 g/s"``, bare SI numbers, lists such as ``["50 um", "50 um", "100 um"]``, names
-        of models), or ``["section.key=value", ...]`` strings as ``aajet run --set`` takes them.
+        ``"0.02 g/s"``, bare numbers only where a case file takes them: SI display unit, see
+        docs/case_file.md; lists such as ``["50 um", "50 um", "100 um"]``, names of models), or
+        ``["section.key=value", ...]`` strings as ``aajet run --set`` takes them.
 
     Returns
     -------
@@ -211,6 +212,7 @@ def run_case(
     gas_cache: str | os.PathLike | None = None,
     progress: bool = False,
     resume: bool = False,
+    overwrite: bool = False,
     from_run: str | os.PathLike | None = None,
     max_gas_iterations: int | None = None,
 ) -> RunResult:
@@ -232,6 +234,10 @@ def run_case(
         Progress bars on stderr.
     resume : bool
         Continue the run in ``out_dir`` from its newest checkpoint.
+    overwrite : bool
+        Delete the checkpoints of an earlier run in ``out_dir`` and start again from t = 0; a
+        folder holding checkpoints (that of a completed run too) is refused without it or
+        ``resume``.
     from_run : str or path, optional
         Start at t = 0 from the final state (gas and particles) of this run folder
         (same mesh and gas settings).
@@ -247,14 +253,19 @@ def run_case(
     ------
     aajet.simulation.SimulationError
         The run failed (its outputs and a checkpoint of the last good state are written).
+    aajet.config.ConfigError
+        The case fails the checks before any work, or ``out_dir`` holds checkpoints and
+        neither ``resume`` nor ``overwrite`` is given.
     aajet.io.CheckpointError
         ``resume`` without a checkpoint of this case, or ``from_run`` without a usable state.
     KeyboardInterrupt
-        Interrupted (a checkpoint is written; continue with ``resume=True``).
+        Interrupted by Ctrl-C or SIGTERM (:class:`aajet.study.interrupts.RunInterrupted`; a
+        checkpoint and the outputs so far are written; continue with ``resume=True``).
     """
     from aajet.study import run_case as _run
 
     out = Path(out_dir) if out_dir is not None else Path(case.output_directory)
-    _run(case, out, gas_cache, progress, max_gas_iterations, resume=resume, from_run=from_run,
+    _run(case, out, gas_cache, progress, max_gas_iterations, resume=resume, overwrite=overwrite,
+         from_run=from_run,
          command=f"Python: aajet.run_case({case.case.name!r}, {str(out)!r})")  # fmt: skip
     return read_results(out)

@@ -34,8 +34,11 @@ def test_with_settings_changes_one_value_and_validates():
     assert case.mesh.cell_size == pytest.approx((50e-6, 50e-6, 90e-6))
     assert base.particles.mass_flow_rate == pytest.approx(4e-5)  # the original is unchanged
     # everything else is the same case
-    assert aajet.with_settings(case, {"particles.mass_flow_rate": 4e-5,
-                                      "mesh.cell_size": base.mesh.cell_size}) == base  # fmt: skip
+    assert aajet.with_settings(case, {"particles.mass_flow_rate": "0.04 g/s",
+                                      "mesh.cell_size": ["60 um", "60 um", "100 um"]}) == base
+    # a bare number is refused where a case file refuses it (the unit is not SI)
+    with pytest.raises(ConfigError, match="particles.mass_flow_rate.*no unit"):
+        aajet.with_settings(base, {"particles.mass_flow_rate": 4e-5})
     same = aajet.load_case("quickstart", ['particles.mass_flow_rate="0.02 g/s"'])
     assert same.particles == case.particles
     with pytest.raises(ConfigError, match="did you mean 'particles.mass_flow_rate'"):
