@@ -493,10 +493,10 @@ def run_case(
                 field_series.write(sim.time, mesh, data)
 
             callbacks.append((schedules["fields"], write_fields))
-        if "checkpoint" in schedules:
-            callbacks.append((schedules["checkpoint"], checkpoints.periodic))
         monitor = RunMonitor(out, case, model, exit_rec, sessions, restart_time, reporter)
         callbacks.append((Schedule(interval=case.output.every, at_end=True), monitor))
+        if "checkpoint" in schedules:  # the last output of a step, after its monitor row
+            callbacks.append((schedules["checkpoint"], checkpoints.periodic))
         progress_bar = CoupledProgress(case.run.end_time, progress, restart_time or 0.0)
         callbacks.append((Schedule(wall_interval=0.5, at_end=True), progress_bar))
         sim = Simulation(
