@@ -14,6 +14,7 @@ from typing import Any
 
 from aajet import __version__
 from aajet.config import Case
+from aajet.io.run_folder import GAS_CHECKPOINT_FOLDER
 from aajet.study.kernels import COMPILE_TIME_ESTIMATE_S, kernels_compiled
 
 
@@ -67,6 +68,7 @@ def run_banner(
     gas_cache: Path | None,
     resumed_from: float | None = None,
     from_run: Any = None,
+    gas_resumed: bool = False,
 ) -> RunBanner:
     """The banner of a run of ``case`` into ``out``.
 
@@ -81,6 +83,9 @@ def run_banner(
         Simulated time of the checkpoint a resumed run continues from [s].
     from_run : InitialState, optional
         The state of another run this one starts from (:mod:`aajet.study.from_run`).
+    gas_resumed : bool
+        A resume of a run stopped in its steady gas solve: the solve continues from its own
+        checkpoints (:mod:`aajet.study.steady_checkpoints`) unless the cache now holds it.
     """
     from aajet.study.gas_stage import gas_cache_key, gas_ready
 
@@ -96,6 +101,10 @@ def run_banner(
         limit = f"at most {case.gas.steady_max_iterations:,} iterations"
         if hit:
             source = f"steady state from the cache ({folder}; cache hit)"
+        elif gas_resumed:
+            source = (f"steady state solve resumed from its checkpoints in "
+                      f"{Path(out) / GAS_CHECKPOINT_FOLDER}, {limit} in all"
+                      + (f", then cached in {folder}" if folder is not None else ""))  # fmt: skip
         elif folder is not None:
             source = (f"steady state not cached (cache miss): solved first, {limit}, then "
                       f"cached in {folder}")  # fmt: skip

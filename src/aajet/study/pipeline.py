@@ -391,7 +391,8 @@ def run_case(
 
     try:
         restart_at = float(restart["clock"]["time"]) if restart is not None else None
-        banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial)
+        banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial,
+                            gas_resumed=resume and restart is None)  # fmt: skip
         report("banner", banner)
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)

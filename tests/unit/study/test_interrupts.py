@@ -98,7 +98,7 @@ def test_sigterm_in_the_coupled_run_saves_everything_and_resumes(tmp_path, capsy
     assert summary["run"]["resumed_from_time_s"] == pytest.approx(stopped, rel=1e-9)
 
 
-def test_sigint_in_the_steady_gas_checkpoints_it_and_resume_continues(tmp_path):
+def test_sigint_in_the_steady_gas_checkpoints_it_and_resume_continues(tmp_path, capsys):
     """The gas solve is interrupted after its first checkpoints: exit 130, a gas checkpoint,
     summary.json "interrupted" at the gas stage; --resume restores it and goes on to the
     iteration limit, counting the iterations before the interrupt."""
@@ -122,7 +122,11 @@ def test_sigint_in_the_steady_gas_checkpoints_it_and_resume_continues(tmp_path):
     summary = summary_of(out)
     assert summary["status"] == "interrupted" and summary["stage"] == "gas_steady_state"
 
+    capsys.readouterr()
     assert main([*run_args(out, cache, slow, iteration + 40), "--resume"]) == 0
+    assert f"gas: steady state solve resumed from its checkpoints in {gas}" in (
+        capsys.readouterr().out
+    )  # the banner
     log = (out / "log.txt").read_text(encoding="utf-8")
     assert f"steady gas resumed from {gas / f'checkpoint_{iteration:09d}.h5'}" in log
     summary = summary_of(out)
