@@ -85,7 +85,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--max-iterations", type=positive_int, default=None, metavar="N",
         help="iteration limit of the steady gas solve, at least 1 (default: "
-        "gas.steady_max_iterations)",
+        "gas.implicit_max_iterations, or gas.steady_max_iterations with the explicit solver)",
     )  # fmt: skip
     parser.add_argument(
         "--gas-cache", metavar="DIR", default=None,

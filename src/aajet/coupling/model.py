@@ -47,17 +47,14 @@ Time step: Δt = n_sub Δt_DEM with n_sub = min(coupling_interval, ⌊Δt_CFL/Δ
 every step; if Δt_CFL < Δt_DEM the gas takes n_gas = ⌈Δt_DEM/Δt_CFL⌉ steps per coupled step.
 A fixed ``gas_time_step`` sets n_sub = gas_time_step/Δt_DEM (an integer) instead.
 
-Pseudo-steady gas (``gas_stepping = "pseudo_steady"``): the k–ε gas is a mean (RANS) flow, and
-its response time (acoustic, L/c ≈ 20 µs over the 7 mm nozzle; the local steps of its cells)
-is short against the time over which the particle loading it responds to changes (the
-particle transit time, ≈ 135 µs). So instead of advancing the gas in time by Δt ≤ Δt_CFL,
-each coupled step of n_sub = ``coupling_interval`` DEM steps gives it
-``pseudo_steady_iterations`` local-time-stepping iterations with the current ε and sources:
-the gas follows the steady state of the momentary particle field, the particles move in time.
-The exchange stays exactly conservative per step (the same sources); what is lost is the
-gas's own transient (acoustic waves, the start-up of the jet), which the time-averaged
-statistics of a statistically steady run do not use. The gas work per simulated second
-drops by the factor n_sub·Δt_DEM/(pseudo_steady_iterations·Δt_CFL).
+Quasi-steady gas (``gas_stepping = "quasi_steady"``): the k–ε gas is a mean (RANS) flow whose
+response time is short against the time over which the particle loading changes, so each
+coupled step of n_sub = ``coupling_interval`` DEM steps passes its sources through a filter of
+stated time constant τ_f that conserves impulse and energy exactly, and every
+``gas_update_interval`` the gas is relaxed implicitly toward the steady state of the filtered
+sources (:mod:`aajet.coupling.gas_relaxation`): the particles move in time, the gas follows the
+filtered loading. What is lost is the gas's own transient (acoustic waves, the start-up of the
+jet), which the time-averaged statistics of a statistically steady run do not use.
 """
 
 from __future__ import annotations
@@ -74,6 +71,7 @@ from aajet.coupling.deposit import deposit, drag_work_source, momentum_source
 from aajet.coupling.dispersion import RandomWalkState, random_walk_step
 from aajet.coupling.drag import drag_forces
 from aajet.coupling.forces import magnus_lift, pressure_gradient_force, saffman_mei_lift
+from aajet.coupling.gas_relaxation import GasRelaxation
 from aajet.coupling.interpolate import interpolate
 from aajet.coupling.kernels import host_cell_stencil
 from aajet.coupling.locate import locate_particles
@@ -173,6 +171,7 @@ class CoupledModel:
         self.gas_velocity_at_particles = np.zeros((0, 3))
         self.void_fraction_at_particles = np.ones(0)
         self.n_clipped_cells = self.n_outside = self.n_capped_supports = self.n_stiff = 0
+        self.relaxation = GasRelaxation(gas, params.relaxation) if params.quasi_steady else None
         self.n_sub, self.gas_substeps = self._choose_substeps()
         self.gas_time_step = self.n_sub * self.particles.dt
         logger.info(
@@ -223,9 +222,9 @@ class CoupledModel:
                 logger.warning("fixed gas step %.3g s exceeds the gas CFL step", fixed)
                 self._warned_fixed = True
             n_gas = 1
-        elif self.params.pseudo_steady:
+        elif self.params.quasi_steady:
             # the steady gas sets no time-step limit: coupling_interval DEM steps per step
-            n_sub, n_gas = self.params.coupling_interval, self.params.pseudo_steady_iterations
+            n_sub, n_gas = self.params.coupling_interval, 0
         else:
             dt_cfl = self.gas.stable_time_step()
             n_sub = min(self.params.coupling_interval, int(math.floor(dt_cfl / dt_dem * 1.0000001)))
@@ -398,25 +397,33 @@ class CoupledModel:
         )
         # model A: the gas carries −ε∇p itself, so −V_p∇p is not returned as momentum; its
         # work on the particles is (the energy of the whole fluid force is exchanged)
-        gas.momentum_source[:] = -momentum_source(
+        source_m = -momentum_source(
             offsets, cells, weights, reaction - fraction[:, None] * f_pressure, self.cell_volumes
         )
-        gas.energy_source[:] = -drag_work_source(
-            offsets, cells, weights, reaction, u_mean, self.cell_volumes
-        )
+        source_e = -drag_work_source(offsets, cells, weights, reaction, u_mean, self.cell_volumes)
+        solid_flux = None
         if p.void_fraction_feedback:
             # s_j = (1 − ε) ū_p = Σ_i w_ij V_p,i ū_p,i / ΔV_j over the step: pressure work
             # −∇·(p s) (a particle that left counts for the part of the step it was in)
-            gas.solid_flux[:] = deposit(
+            solid_flux = deposit(
                 offsets, cells, weights, (fraction * v_p)[:, None] * u_mean, self.cell_volumes
             )
-            gas.set_void_fraction(eps_cell, keep="conserved")  # gas mass kept
-        self._void_previous = eps_cell
-        if p.pseudo_steady:
-            gas.pseudo_steady_step(dt, self.gas_substeps)
+        if self.relaxation is not None:
+            # filter S (exact in impulse and energy), relax the gas when an update is due
+            eps = eps_cell if p.void_fraction_feedback else None
+            self.relaxation.add(dt, source_m, source_e, eps, solid_flux)
+            if self.relaxation.due(self.time + dt):
+                self.relaxation.update_gas(self.time + dt, p.void_fraction_feedback)
+            gas.time += dt
         else:
+            gas.momentum_source[:] = source_m
+            gas.energy_source[:] = source_e
+            if p.void_fraction_feedback:
+                gas.solid_flux[:] = solid_flux
+                gas.set_void_fraction(eps_cell, keep="conserved")  # gas mass kept
             for _ in range(self.gas_substeps):
                 gas.step(dt / self.gas_substeps)
+        self._void_previous = eps_cell
 
         self._dt_previous = dt
         self.gas_time_step = dt
@@ -507,6 +514,7 @@ class CoupledModel:
             "particle_fluid_force": self.particle_fluid_force.copy(),
             "gas_velocity_at_particles": self.gas_velocity_at_particles.copy(),
             "void_fraction_at_particles": self.void_fraction_at_particles.copy(),
+            "relaxation": {} if self.relaxation is None else self.relaxation.state_dict(),
         }
 
     def load_state_dict(self, data: dict) -> None:
@@ -527,5 +535,7 @@ class CoupledModel:
             np.asarray(data["gas_velocity_at_particles"]).reshape(-1, 3).copy()
         )
         self.void_fraction_at_particles = np.asarray(data["void_fraction_at_particles"]).copy()
+        if self.relaxation is not None and data.get("relaxation"):
+            self.relaxation.load_state_dict(data["relaxation"])
         self.n_sub, self.gas_substeps = self._choose_substeps()
         self.gas_time_step = self.n_sub * self.particles.dt

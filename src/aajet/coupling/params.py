@@ -22,7 +22,7 @@ LIFT_LAWS: tuple[str, ...] = ("none", "saffman_mei")
 #: Solid volume per cell used in Eq. 17: kernel-spread, or particle-centre (host) assignment.
 PARTICLE_VOID_SOURCES: tuple[str, ...] = ("kernel", "host")
 #: How the gas advances during the coupled run.
-GAS_STEPPINGS: tuple[str, ...] = ("time_accurate", "pseudo_steady")
+GAS_STEPPINGS: tuple[str, ...] = ("time_accurate", "quasi_steady")
 
 
 @dataclass(frozen=True)
@@ -56,15 +56,21 @@ class CouplingParams:
         DEM steps per coupled step (the largest; fewer when the gas CFL step is shorter).
     gas_time_step : float or None
         Fixed coupled (gas) step [s], an integer multiple of the DEM step; None: from the gas
-        CFL limit and ``coupling_interval`` (``pseudo_steady``: ``coupling_interval`` DEM steps).
+        CFL limit and ``coupling_interval`` (``quasi_steady``: ``coupling_interval`` DEM steps).
     gas_stepping : str
         ``time_accurate``: the gas advances Δt in time with the explicit SSP-RK scheme (the
-        coupled step is bounded by the gas CFL step). ``pseudo_steady``: the gas is a
-        steady RANS flow that follows the particle sources: each coupled step of
-        ``coupling_interval`` DEM steps gives it ``pseudo_steady_iterations`` local-time-
-        stepping iterations (see :mod:`aajet.coupling.model`).
-    pseudo_steady_iterations : int
-        Gas iterations per coupled step with ``gas_stepping = "pseudo_steady"``.
+        coupled step is bounded by the gas CFL step). ``quasi_steady``: the gas is the steady
+        RANS flow of the particle sources filtered in time (:mod:`aajet.coupling.gas_relaxation`);
+        each coupled step is ``coupling_interval`` DEM steps.
+    source_filter_time : float
+        ``quasi_steady``: time constant τ_f of the source filter [s].
+    gas_update_interval : float
+        ``quasi_steady``: simulated time between two gas relaxations [s].
+    gas_cfl, gas_tolerance : float
+        ``quasi_steady``: pseudo-time CFL number of the relaxation iterations, and the target of
+        RMS(momentum residual)/RMS(filtered source) per update [-].
+    gas_max_iterations : int
+        ``quasi_steady``: most relaxation iterations per update.
     implicit_drag : bool
         Semi-implicit drag: the constant force over the coupled step is the one that gives
         the exact exponential relaxation of the particle velocity (see
@@ -101,7 +107,11 @@ class CouplingParams:
     coupling_interval: int = 1
     gas_time_step: float | None = None
     gas_stepping: str = "time_accurate"
-    pseudo_steady_iterations: int = 1
+    source_filter_time: float = 10e-6
+    gas_update_interval: float = 1e-6
+    gas_cfl: float = 20.0
+    gas_tolerance: float = 0.1
+    gas_max_iterations: int = 3
     implicit_drag: bool = False
     lift: str = "none"
     magnus: bool = False
@@ -150,14 +160,8 @@ class CouplingParams:
             raise ValueError(
                 f"coupling.gas_stepping {self.gas_stepping!r} is unknown; known: {GAS_STEPPINGS}"
             )
-        if int(self.pseudo_steady_iterations) != self.pseudo_steady_iterations or (
-            self.pseudo_steady_iterations < 1
-        ):
-            raise ValueError(
-                "coupling.pseudo_steady_iterations must be an integer ≥ 1, got "
-                f"{self.pseudo_steady_iterations}"
-            )
-        object.__setattr__(self, "pseudo_steady_iterations", int(self.pseudo_steady_iterations))
+        if self.quasi_steady:
+            _ = self.relaxation  # validates the relaxation settings
         if self.gas_time_step is not None and not self.gas_time_step > 0.0:
             raise ValueError(f"run.gas_time_step must be > 0 s, got {self.gas_time_step}")
 
@@ -173,9 +177,20 @@ class CouplingParams:
         return drag_law_id(self.drag)
 
     @property
-    def pseudo_steady(self) -> bool:
-        """True when the gas follows the particles by steady iterations."""
-        return self.gas_stepping == "pseudo_steady"
+    def quasi_steady(self) -> bool:
+        """True when the gas is the steady flow of the time-filtered particle sources."""
+        return self.gas_stepping == "quasi_steady"
+
+    @property
+    def relaxation(self):  # noqa: ANN201 - RelaxationSettings
+        """:class:`~aajet.coupling.gas_relaxation.RelaxationSettings` of the quasi-steady gas."""
+        from aajet.coupling.gas_relaxation import RelaxationSettings
+
+        return RelaxationSettings(
+            filter_time=self.source_filter_time, update_interval=self.gas_update_interval,
+            cfl=self.gas_cfl, tolerance=self.gas_tolerance,
+            max_iterations=self.gas_max_iterations,
+        )  # fmt: skip
 
     @property
     def semi_resolved(self) -> bool:
@@ -212,7 +227,11 @@ class CouplingParams:
             "coupling_interval": int(c.coupling_interval),
             "gas_time_step": getattr(case.run, "gas_time_step", None),
             "gas_stepping": c.gas_stepping,
-            "pseudo_steady_iterations": int(c.pseudo_steady_iterations),
+            "source_filter_time": float(c.source_filter_time),
+            "gas_update_interval": float(c.gas_update_interval),
+            "gas_cfl": float(c.gas_cfl),
+            "gas_tolerance": float(c.gas_tolerance),
+            "gas_max_iterations": int(c.gas_max_iterations),
             "implicit_drag": bool(c.implicit_drag),
             "lift": c.lift,
             "magnus": bool(c.magnus),

@@ -343,26 +343,41 @@ class GasModel:
         self.iteration += 1
         return float(dt)
 
-    def pseudo_steady_step(self, elapsed: float, iterations: int = 1) -> None:
-        """``iterations`` local-time-stepping iterations (CFL ``params.steady_cfl``) with the
-        current ε and sources, then the clock moved on by ``elapsed`` [s].
+    def solve_steady(self, solver: str | None = None, **kwargs: object):  # noqa: ANN201
+        """Iterate to a steady state with ``solver`` (default ``params.steady_solver``):
+        ``implicit`` (:func:`aajet.gas.implicit.solve_steady_implicit`, Newton–Krylov in
+        pseudo-time) or ``explicit`` (:func:`aajet.gas.steady.solve_steady`, local time
+        stepping). Keyword arguments go to that function; returns its
+        :class:`~aajet.gas.steady.SteadyResult`."""
+        solver = self.params.steady_solver if solver is None else solver
+        if solver == "implicit":
+            import dataclasses
 
-        The gas of a coupled run that treats it as a steady (RANS) flow following slowly
-        varying particle sources: each iteration moves every cell by its own stable step
-        towards the steady state of the current sources, as :meth:`solve_steady` does.
-        """
-        cfl = self.params.steady_cfl
-        for _ in range(int(iterations)):
-            self._compute_local_dt(cfl)
-            self._advance()
-            self.iteration += 1
-        self.time += float(elapsed)
+            from aajet.gas.implicit import solve_steady_implicit
+            from aajet.gas.steady import solve_steady
 
-    def solve_steady(self, **kwargs: object):  # noqa: ANN201 - see aajet.gas.steady
-        """Local time stepping to a steady state; see :func:`aajet.gas.steady.solve_steady`."""
-        from aajet.gas.steady import solve_steady
+            result = solve_steady_implicit(self, **kwargs)
+            if result.converged or not self.params.implicit_explicit_fallback:
+                return result
+            # not converged (a case the implicit iteration cannot settle, e.g. an unsteady
+            # mode): the explicit solver continues from the best implicit iterate
+            logger.warning(
+                "implicit steady solve not converged after %d iterations (residual %.3g): "
+                "continuing with the explicit solver", result.iterations, result.residual,
+            )  # fmt: skip
+            explicit_kwargs = {k: v for k, v in kwargs.items()
+                               if k in ("callback", "callback_every", "tolerance",
+                                        "mass_flow_tolerance", "mass_flow_change")}  # fmt: skip
+            more = solve_steady(self, **explicit_kwargs)
+            return dataclasses.replace(
+                more, iterations=result.iterations + more.iterations,
+                wall_time_s=result.wall_time_s + more.wall_time_s, solver="implicit+explicit",
+            )  # fmt: skip
+        if solver == "explicit":
+            from aajet.gas.steady import solve_steady
 
-        return solve_steady(self, **kwargs)
+            return solve_steady(self, **kwargs)
+        raise ValueError(f"steady solver {solver!r} is unknown; known: implicit, explicit")
 
     # ------------------------------------------------------------ diagnostics
     def patch_fluxes(self) -> dict[str, np.ndarray]:

@@ -27,6 +27,8 @@ PRESSURE_TERMS: tuple[str, ...] = ("model_b", "model_a")
 RECONSTRUCTIONS: tuple[str, ...] = ("linear", "first_order")
 LIMITERS: tuple[str, ...] = ("venkatakrishnan", "none")
 TIME_INTEGRATORS: tuple[str, ...] = ("ssp_rk3", "ssp_rk2")
+STEADY_SOLVERS: tuple[str, ...] = ("implicit", "explicit")
+IMPLICIT_JACOBIANS: tuple[str, ...] = ("first_order", "rusanov")
 
 
 def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
@@ -71,8 +73,31 @@ class GasParams:
         ``ssp_rk3`` or ``ssp_rk2``.
     cfl, steady_cfl : float
         Acoustic CFL numbers of time-accurate and local time stepping [-].
+    steady_solver : str
+        ``implicit`` (Newton–Krylov in pseudo-time, :mod:`aajet.gas.implicit`) or
+        ``explicit`` (local time stepping, :mod:`aajet.gas.steady`).
     steady_max_iterations : int
-        Iteration limit of :meth:`GasModel.solve_steady`.
+        Iteration limit of the explicit steady solver.
+    implicit_max_iterations : int
+        Iteration limit of the implicit steady solver.
+    implicit_cfl_start, implicit_cfl_max : float
+        First and largest pseudo-time CFL number of the implicit solver [-].
+    implicit_mass_flow_window : int
+        Iterations of the implicit solver's mass-flow convergence test.
+    implicit_newton_switch : float
+        Relative density residual below which the implicit solver's linear systems use the
+        Jacobian of the full second-order scheme (matrix-free) instead of the assembled
+        first-order Jacobian [-]; 0 never does.
+    implicit_limiter_freeze : float
+        Relative residual below which the implicit steady solver freezes the limiter (0:
+        never); lower than the explicit solver's, because an implicit iteration moves the
+        solution much further and a limiter frozen early leaves it far from converged.
+    implicit_explicit_fallback : bool
+        When the implicit steady solve has not converged within its iterations, continue
+        with the explicit solver from its best iterate.
+    implicit_jacobian : str
+        The matrix of the implicit solver: ``first_order`` (finite-difference derivative of
+        the scheme's own first-order flux) or ``rusanov`` (analytic, more dissipative).
     steady_tolerance : float
         Converged when the RMS density residual has dropped below this fraction of its maximum.
     steady_mass_flow_tolerance : float
@@ -121,7 +146,16 @@ class GasParams:
     time_integration: str = "ssp_rk3"
     cfl: float = 0.8
     steady_cfl: float = 0.8
+    steady_solver: str = "implicit"
     steady_max_iterations: int = 20000
+    implicit_max_iterations: int = 500
+    implicit_cfl_start: float = 10.0
+    implicit_cfl_max: float = 40.0
+    implicit_mass_flow_window: int = 50
+    implicit_newton_switch: float = 0.0
+    implicit_jacobian: str = "first_order"
+    implicit_limiter_freeze: float = 1e-3
+    implicit_explicit_fallback: bool = True
     steady_tolerance: float = 1e-6
     steady_mass_flow_tolerance: float = 1e-3
     steady_mass_flow_window: int = 1000
@@ -153,6 +187,8 @@ class GasParams:
         _check_choice("limiter", self.limiter, LIMITERS)
         _check_choice("pressure_term", self.pressure_term, PRESSURE_TERMS)
         _check_choice("time_integration", self.time_integration, TIME_INTEGRATORS)
+        _check_choice("steady_solver", self.steady_solver, STEADY_SOLVERS)
+        _check_choice("implicit_jacobian", self.implicit_jacobian, IMPLICIT_JACOBIANS)
         bcs = tuple((str(p), str(b)) for p, b in dict(self.boundary_conditions).items())
         object.__setattr__(self, "boundary_conditions", bcs)
         for _, name in bcs:
@@ -175,6 +211,13 @@ class GasParams:
         rho = 1e-6 * self.ambient_density if self.density_floor is None else self.density_floor
         p = 1e-6 * self.ambient_pressure if self.pressure_floor is None else self.pressure_floor
         return rho, p
+
+    @property
+    def steady_iteration_limit(self) -> int:
+        """Iteration limit of the configured steady solver (explicit or implicit)."""
+        if self.steady_solver == "implicit":
+            return self.implicit_max_iterations
+        return self.steady_max_iterations
 
     @property
     def cp(self) -> float:
@@ -237,7 +280,10 @@ class GasParams:
             "time_integration": gas.time_integration,
             "cfl": float(gas.cfl),
             "steady_cfl": float(gas.steady_cfl),
+            "steady_solver": gas.steady_solver,
             "steady_max_iterations": int(gas.steady_max_iterations),
+            "implicit_max_iterations": int(gas.implicit_max_iterations),
+            "implicit_cfl_max": float(gas.implicit_cfl_max),
             "steady_tolerance": float(gas.steady_tolerance),
             "steady_mass_flow_window": int(gas.steady_mass_flow_window),
             "steady_mass_flow_change": float(gas.steady_mass_flow_change),

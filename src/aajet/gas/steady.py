@@ -68,11 +68,15 @@ class SteadyResult:
     residual, imbalance : float
         Final relative density residual and mass imbalance [-].
     wall_time_s : float
-    history : (iterations, 4) array of (iteration, relative residual, imbalance, ṁ_in [kg/s])
+    history : (iterations, k ≥ 4) array of (iteration, relative residual, imbalance,
+        ṁ_in [kg/s], …): the explicit solver stores these four, the implicit one adds the CFL
     criterion : str
         The test that declared convergence: ``"residual"``, ``"mass_flow"``, or ``""``.
     mass_flow_change : float
         (max − min)/ṁ_in of ṁ_in over the last window [-] (NaN before a full window).
+    solver : str
+        What produced the state: ``explicit``, ``implicit``, or ``implicit+explicit`` (the
+        implicit solve did not converge and the explicit one continued from its best state).
     """
 
     converged: bool
@@ -83,6 +87,16 @@ class SteadyResult:
     history: np.ndarray = field(repr=False)
     criterion: str = ""
     mass_flow_change: float = float("nan")
+    solver: str = "explicit"
+
+
+def mass_flow_test(inflow_history: np.ndarray, window: int, inflow: float) -> float:
+    """(max − min)/ṁ_in of the inflow over the last ``window`` iterations [-]; NaN before a
+    full window or without inflow."""
+    if inflow_history.shape[0] < window or inflow <= 0.0:
+        return float("nan")
+    recent = inflow_history[-window:]
+    return float(recent.max() - recent.min()) / inflow
 
 
 def solve_steady(
@@ -98,7 +112,8 @@ def solve_steady(
     mass_flow_window: int | None = None,
     mass_flow_change: float | None = None,
 ) -> SteadyResult:
-    """Iterate ``model`` (a :class:`~aajet.gas.model.GasModel`) to a steady state.
+    """Iterate ``model`` (a :class:`~aajet.gas.model.GasModel`) to a steady state by explicit
+    local time stepping (``gas.steady_solver = "explicit"``).
 
     Parameters
     ----------
@@ -167,10 +182,7 @@ def solve_steady(
         if not np.isfinite(norms[0]):
             logger.error("steady solve diverged at iteration %d", it)
             break
-        if it >= window and inflow > 0.0:
-            # (max − min) of ṁ_in over the last ``window`` iterations, relative
-            recent = history[it - window : it, 3]
-            change = float(recent.max() - recent.min()) / inflow
+        change = mass_flow_test(history[:it, 3], window, inflow)
         if it >= min_iterations and imbalance < mtol:
             if rel < tolerance:
                 criterion = "residual"

@@ -26,7 +26,7 @@ WORDS = {
     "rusanov": "Rusanov flux",
     "k_epsilon": "standard k–ε with wall functions",
     "laminar": "laminar",
-    "pseudo_steady": "pseudo-steady gas (steady iterations per coupling step)",
+    "quasi_steady": "quasi-steady gas (steady flow of the time-filtered particle sources)",
     "time_accurate": "time-accurate gas",
     # meshes
     "cylindrical_nozzle": "cylindrical nozzle",

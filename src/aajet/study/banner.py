@@ -98,7 +98,7 @@ def run_banner(
                   f"t = {from_run.time * 1e3:.4g} ms), with its particles")  # fmt: skip
     else:
         hit = bool(gas_cache is not None and gas_ready(case, Path(gas_cache)))
-        limit = f"at most {case.gas.steady_max_iterations:,} iterations"
+        limit = f"at most {case.gas.steady_iteration_limit:,} {case.gas.steady_solver} iterations"
         if hit:
             source = f"steady state from the cache ({folder}; cache hit)"
         elif gas_resumed:

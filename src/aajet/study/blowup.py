@@ -96,7 +96,7 @@ def fixed_step_note(case: Any, gas: Any) -> str:
     Returns
     -------
     str
-        The note, or ``""`` when the step is automatic, the gas pseudo-steady, or the fixed step
+        The note, or ``""`` when the step is automatic, the gas quasi-steady, or the fixed step
         within the limit.
     """
     fixed = case.run.gas_time_step

@@ -3,14 +3,15 @@
 The costs are the measurements of docs/performance.md (2-core development machine, 2 Numba
 threads, other jobs sharing it):
 
-* steady gas: about :data:`GAS_ITERATION_S_PER_CELL` per cell and local-time-stepping
-  iteration; the bundled cases converge after 70–90 % of ``gas.steady_max_iterations``
-  (quickstart 5,701 of 8,000, zhu2021_baseline 6,981 of 8,000), taken here as
-  :data:`EXPECTED_ITERATION_SHARE`;
-* coupled run with the pseudo-steady gas: one coupling step (``coupling_interval`` DEM steps, one
-  gas iteration per ``pseudo_steady_iterations``) costs :data:`STEP_OVERHEAD_S` plus
-  :data:`STEP_S_PER_CELL` per cell: 16 ms on the quickstart mesh (4,820 cells, 8,000 steps in
-  ≈ 127 s after compilation) and 100 ms on the paper mesh (55,692 cells);
+* steady gas, explicit solver: about :data:`GAS_ITERATION_S_PER_CELL` per cell and
+  local-time-stepping iteration; the bundled cases converge after 70–90 % of
+  ``gas.steady_max_iterations`` (quickstart 5,701 of 8,000, zhu2021_baseline 6,981 of 8,000),
+  taken here as :data:`EXPECTED_ITERATION_SHARE`; implicit solver: about
+  :data:`IMPLICIT_ITERATIONS` iterations of :data:`IMPLICIT_ITERATION_S_PER_CELL` per cell;
+* coupled run with the quasi-steady gas: one coupling step (``coupling_interval`` DEM steps)
+  costs :data:`STEP_OVERHEAD_S` plus :data:`STEP_S_PER_CELL` per cell, and every
+  ``gas_update_interval`` the gas relaxation about :data:`UPDATE_ITERATIONS` implicit
+  iterations of :data:`IMPLICIT_ITERATION_S_PER_CELL` per cell (the matrix reused);
 * coupled run with a time-accurate gas: coupling steps of a whole number of DEM steps no longer
   than the gas CFL step, ≈ 12.6 ns for the paper's 25 µm cells at CFL 0.8 (scaled with the
   smallest cell size and the CFL number), so one gas step per 10 ns DEM step on the paper mesh,
@@ -33,9 +34,15 @@ from aajet.study.kernels import COMPILE_TIME_ESTIMATE_S
 GAS_ITERATION_S_PER_CELL = 1.5e-6
 #: Share of ``gas.steady_max_iterations`` a bundled case needs to converge.
 EXPECTED_ITERATION_SHARE = 0.8
-#: Pseudo-steady coupling step: fixed cost [s] and cost per cell [s].
+#: Implicit steady solver: iterations to converge and wall time per cell and iteration [s].
+IMPLICIT_ITERATIONS = 300
+IMPLICIT_ITERATION_S_PER_CELL = 1.0e-5
+#: Quasi-steady coupling step without the gas: fixed cost [s] and cost per cell [s].
 STEP_OVERHEAD_S = 8e-3
-STEP_S_PER_CELL = 1.65e-6
+STEP_S_PER_CELL = 1.0e-7
+#: Implicit iterations per gas update of the quasi-steady gas (matrix reused in most).
+UPDATE_ITERATIONS = 2.0
+UPDATE_ITERATION_S_PER_CELL = 6e-6
 #: Time-accurate gas: cost of one explicit gas step per cell [s].
 GAS_STEP_S_PER_CELL = 1.0e-6
 #: CFL step of the paper mesh (25 µm cells, CFL 0.8) [s] and its reference cell size [m].
@@ -94,16 +101,21 @@ def estimate_run_time(
         The Numba kernels are compiled already.
     """
     gas_s = 0.0
-    if not gas_cached:
+    if not gas_cached and case.gas.steady_solver == "implicit":
+        iterations = min(IMPLICIT_ITERATIONS, case.gas.implicit_max_iterations)
+        gas_s = iterations * cells * IMPLICIT_ITERATION_S_PER_CELL
+    elif not gas_cached:
         iterations = EXPECTED_ITERATION_SHARE * case.gas.steady_max_iterations
         gas_s = iterations * cells * GAS_ITERATION_S_PER_CELL
     c = case.coupling
     dt_dem = float(case.particles.time_step)
     end = float(case.run.end_time)
-    if c.gas_stepping == "pseudo_steady":
+    if c.gas_stepping == "quasi_steady":
         steps = int(round(end / (c.coupling_interval * dt_dem)))
-        per_step = STEP_OVERHEAD_S + STEP_S_PER_CELL * cells * c.pseudo_steady_iterations
-        coupled_s = steps * per_step
+        updates = end / float(c.gas_update_interval)
+        coupled_s = steps * (STEP_OVERHEAD_S + STEP_S_PER_CELL * cells) + (
+            updates * UPDATE_ITERATIONS * UPDATE_ITERATION_S_PER_CELL * cells
+        )
     else:
         h = min(float(x) for x in case.mesh.cell_size)
         dt_cfl = PAPER_CFL_STEP_S * (h / PAPER_CELL_SIZE_M) * (0.8 / float(case.gas.cfl))

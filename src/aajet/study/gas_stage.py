@@ -116,7 +116,7 @@ def solve_gas(
     nozzle_length = float(case.mesh.nozzle_length)
     exit_radius = 0.5 * float(case.mesh.nozzle_diameter)
     nozzle_initial_guess(model, nozzle_length)
-    n_max = params.steady_max_iterations if max_iterations is None else int(max_iterations)
+    n_max = params.steady_iteration_limit if max_iterations is None else int(max_iterations)
     bar = _progress_bar(n_max, progress)
     start = model.iteration
 
@@ -169,7 +169,8 @@ def steady_gas(
     cache_dir : Path, optional
         Folder of the cache (one sub-folder per :func:`gas_cache_key`); None: no cache.
     max_iterations : int, optional
-        Limit of the steady solve (default ``gas.steady_max_iterations``).
+        Limit of the steady solve (default: the configured solver's,
+        ``gas.implicit_max_iterations`` or ``gas.steady_max_iterations``).
     progress : bool
         Show a progress bar on stderr.
 

@@ -230,7 +230,7 @@ def _time_steps(case: Case, smallest_cell: float | None) -> list[ConfigError]:
                 "would blow up",
                 allowed=f'"auto" (from gas.cfl), or at most about '
                 f'{format_quantity(float(f"{CFL_REFUSAL_FACTOR * estimate:.2g}"), "ns")}, or '
-                'coupling.gas_stepping = "pseudo_steady"',
+                'coupling.gas_stepping = "quasi_steady"',
             ))  # fmt: skip
     return errors
 

@@ -7,8 +7,8 @@ to ``<run>/checkpoints/gas_steady/`` every ``output.gas_checkpoint_every`` itera
 the solve cleanly after a checkpoint when Ctrl-C or SIGTERM came
 (:class:`aajet.study.interrupts.DeferredInterrupt`). ``--resume`` restores the newest valid gas
 checkpoint of the same gas settings (key :func:`aajet.study.gas_stage.gas_cache_key`) and goes
-on to ``gas.steady_max_iterations`` in all. The convergence tests restart with the resumed
-solve: the relative residual is taken against the largest residual seen since the resume and
+on to the solver's iteration limit in all (``gas.implicit_max_iterations`` or
+``gas.steady_max_iterations``). The convergence tests restart with the resumed solve: the relative residual is taken against the largest residual seen since the resume and
 the mass-flow window fills again.
 
 Once solved, the state goes into the gas cache in the layout :func:`aajet.study.gas_stage.
@@ -109,7 +109,8 @@ def solve_gas_checkpointed(
     ----------
     case, mesh : the case and its mesh.
     out : the run folder (checkpoints in ``<out>/checkpoints/gas_steady``).
-    max_iterations : total iteration limit (default ``gas.steady_max_iterations``), counting
+    max_iterations : total iteration limit (default: the configured solver's,
+        ``gas.implicit_max_iterations`` or ``gas.steady_max_iterations``), counting
         the iterations before a resume.
     progress : progress bar on stderr.
     resume : continue from the newest gas checkpoint when there is one.
@@ -136,7 +137,7 @@ def solve_gas_checkpointed(
     if not (resume and _restore(model, Path(out), key)):
         nozzle_initial_guess(model, nozzle_length)
     first = int(model.iteration)
-    n_max = params.steady_max_iterations if max_iterations is None else int(max_iterations)
+    n_max = params.steady_iteration_limit if max_iterations is None else int(max_iterations)
     remaining = max(1, n_max - first)
     every = int(case.output.gas_checkpoint_every)
     manager = gas_checkpoint_manager(out) if every > 0 else None

@@ -169,27 +169,59 @@ def test_time_step_choice(mesh):
     assert fixed.step() == pytest.approx(6e-9) and fixed.n_sub == 3
 
 
-def test_pseudo_steady_gas_steps(mesh):
+def test_quasi_steady_gas_steps(mesh):
     # the coupled step is coupling_interval DEM steps even where that exceeds the gas CFL
-    # step, and the gas gets pseudo_steady_iterations local-time-stepping iterations per step
+    # step; the gas is relaxed once per gas_update_interval, its clock follows the run
     with pytest.raises(ValueError, match="gas_stepping"):
         CouplingParams(gas_stepping="implicit")
-    with pytest.raises(ValueError, match="pseudo_steady_iterations"):
-        CouplingParams(gas_stepping="pseudo_steady", pseudo_steady_iterations=0)
-    model = make(mesh, coupling_interval=50, gas_stepping="pseudo_steady",
-                 pseudo_steady_iterations=2)  # fmt: skip
+    with pytest.raises(ValueError, match="source_filter_time"):
+        CouplingParams(gas_stepping="quasi_steady", source_filter_time=0.0)
+    model = make(mesh, coupling_interval=50, gas_stepping="quasi_steady",
+                 gas_update_interval=2e-7)  # fmt: skip
     cfl = model.gas.stable_time_step()
     assert 50 * model.particles.dt > cfl
-    it0 = model.gas.iteration
-    dt = model.step()
+    for _ in range(4):
+        dt = model.step()
     assert dt == pytest.approx(50 * model.particles.dt)
-    assert model.gas.iteration == it0 + 2
-    assert model.gas.time == pytest.approx(model.time) and model.time == pytest.approx(dt)
-    # the exchange stays exact: Σ_j S_j ΔV_j = −Σ_i F_i of the step
-    force = model.particle_fluid_force
-    deposited = model.gas.momentum_source.T @ np.abs(mesh.cell_volumes)
-    np.testing.assert_allclose(deposited, -force.sum(axis=0), rtol=1e-12,
-                               atol=1e-12 * np.abs(force).sum())  # fmt: skip
+    assert model.gas.time == pytest.approx(model.time) and model.time == pytest.approx(4 * dt)
+    assert model.relaxation.updates == 2  # every 200 ns of 100 ns steps
+    assert model.gas.iteration > 0
+
+
+def test_quasi_steady_filter_conserves_impulse_and_energy(mesh):
+    # over many coupled steps, what the gas received plus what is still in the filter equals
+    # what the particles gave, per component (impulse x, y, z and energy), to round-off; the
+    # filter is not a no-op (a share is still in transit) and the gas got the rest
+    model = make(mesh, coupling_interval=4, gas_stepping="quasi_steady",
+                 source_filter_time=5e-8, gas_update_interval=4e-8)  # fmt: skip
+    r = model.relaxation
+    for _ in range(40):
+        model.step()
+    assert r.updates == 8
+    total = r.received + r.in_transit()
+    np.testing.assert_allclose(total, r.given, rtol=1e-12, atol=1e-12 * np.abs(r.given).max())
+    assert np.abs(r.in_transit()).max() > 1e-3 * np.abs(r.given).max()
+    assert np.all(np.abs(r.received) > 0.5 * np.abs(r.given))
+
+
+def test_quasi_steady_sources_are_what_the_particles_lost(mesh):
+    # each step, the instantaneous sources fed to the filter are the particles' impulse and
+    # work: Σ_j S_j ΔV_j Δt = −Σ_i m_i Δu_i (C_A = 0, no contacts) and the energy −ΔKE, to
+    # the 1e-8 to which p₁ − p₀ ≈ 1e-6 p₀ can be formed in double precision
+    model = make(mesh, coupling_interval=4, gas_stepping="quasi_steady",
+                 source_filter_time=1e-7, gas_update_interval=8e-8)  # fmt: skip
+    dem, r = model.particles, model.relaxation
+    s = dem.state
+    for _ in range(25):
+        p0 = (s.mass[: s.n, None] * s.velocity[: s.n]).sum(axis=0)
+        k0 = dem.kinetic_energy()
+        given0 = r.given.copy()
+        model.step()
+        p1 = (s.mass[: s.n, None] * s.velocity[: s.n]).sum(axis=0)
+        step_given = r.given - given0
+        np.testing.assert_allclose(step_given[:3], -(p1 - p0), rtol=1e-8,
+                                   atol=1e-12 * np.abs(p1 - p0).max())  # fmt: skip
+        assert step_given[3] == pytest.approx(-(dem.kinetic_energy() - k0), rel=1e-8)
 
 
 def test_advance_lands_on_the_requested_time(mesh):

@@ -291,11 +291,11 @@ def test_sigkill_at_random_moments_always_resumes(reference):
     assert read_pvd(out / "particles.pvd") == read_pvd(reference["out"] / "particles.pvd")
 
 
-def test_pseudo_steady_resume_equals_uninterrupted_run(tmp_path, one_thread):
-    """The same with the pseudo-steady gas of the bundled cases (80 coupled steps of 50 ns):
+def test_quasi_steady_resume_equals_uninterrupted_run(tmp_path, one_thread):
+    """The same with the quasi-steady gas of the bundled cases (80 coupled steps of 50 ns):
     interrupted at step 37 and resumed, the run equals the uninterrupted one bitwise."""
     overrides = [o for o in OVERRIDES if not o.startswith("coupling.")]
-    overrides += ['coupling.gas_stepping="pseudo_steady"', "coupling.coupling_interval=5"]
+    overrides += ['coupling.gas_stepping="quasi_steady"', "coupling.coupling_interval=5"]
     case = load_case(None, overrides)
     cache = tmp_path / "cache"
     reference = FinalState()

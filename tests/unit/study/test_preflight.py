@@ -53,7 +53,7 @@ def test_cfl_estimate_by_hand():
 
 def test_gas_step_past_the_cfl_limit_only_for_the_time_accurate_gas():
     fixed = 'run.gas_time_step="200 ns"'
-    assert not problems([fixed])  # pseudo-steady gas: no CFL limit
+    assert not problems([fixed])  # quasi-steady gas: no CFL limit
     (error,) = problems([fixed, "coupling.gas_stepping=time_accurate"])
     assert error.key == "run.gas_time_step" and "stability limit" in error.reason
 

@@ -100,13 +100,14 @@ def test_particle_follows_ode(stream, implicit):
     assert error.max() < TOLERANCE, error.max()
 
 
-def test_particle_follows_ode_with_pseudo_steady_gas(stream):
-    # the steady stream under pseudo-steady gas stepping: 20 DEM steps (2 µs, 3× the gas CFL
-    # step) per coupled step, one gas iteration each; measured max relative error 8.9e-4
+def test_particle_follows_ode_with_quasi_steady_gas(stream):
+    # the steady stream with the quasi-steady gas: 20 DEM steps (2 µs, 3× the gas CFL step)
+    # per coupled step, the gas relaxed toward the filtered sources every 2 µs
     t, u, u_gas, model, rho, mu, pp = run(
-        stream, 1e-3, False, coupling_interval=20, gas_stepping="pseudo_steady"
+        stream, 1e-3, False, coupling_interval=20, gas_stepping="quasi_steady",
+        gas_update_interval=2e-6,
     )
-    assert model.n_sub == 20 and model.gas_substeps == 1
+    assert model.n_sub == 20 and model.relaxation is not None
     assert model.n_sub * model.particles.dt > model.gas.stable_time_step()
     reference = ode(t, u_gas, model.void_fraction_at_particles[0], rho, mu, pp)
     error = np.abs(u[1:] - reference[1:]) / reference[1:]

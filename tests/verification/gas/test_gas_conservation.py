@@ -86,6 +86,7 @@ def test_steady_through_flow_mass_balance(nozzle_only, record_property):
     # measured imbalance < 1e-5 after ~900 local-time-stepping iterations
     model = _cd_nozzle_model(nozzle_only)
     result = model.solve_steady(
+        solver="explicit",
         max_iterations=3000, tolerance=1e-5, mass_flow_tolerance=1e-5, mass_flow_change=0.0
     )
     assert result.converged and result.criterion == "residual"
@@ -105,6 +106,7 @@ def test_mass_flow_plateau_criterion(nozzle_only, record_property):
     window, change = 200, 1e-5
     model = _cd_nozzle_model(nozzle_only)
     result = model.solve_steady(
+        solver="explicit",
         max_iterations=3000, tolerance=1e-14, mass_flow_tolerance=1e-4,
         mass_flow_window=window, mass_flow_change=change,
     )  # fmt: skip
@@ -117,6 +119,7 @@ def test_mass_flow_plateau_criterion(nozzle_only, record_property):
     )
     stopped = -model.mass_flow_rates()["inlet"]
     longer = model.solve_steady(
+        solver="explicit",
         max_iterations=1500, tolerance=1e-14, mass_flow_change=0.0
     )  # fmt: skip
     assert not longer.converged
@@ -129,4 +132,4 @@ def test_mass_flow_plateau_criterion(nozzle_only, record_property):
 def test_mass_flow_window_rejects_too_short(nozzle_only):
     model = _cd_nozzle_model(nozzle_only)
     with pytest.raises(ValueError, match="mass_flow_window"):
-        model.solve_steady(max_iterations=5, mass_flow_window=1)
+        model.solve_steady(solver="explicit", max_iterations=5, mass_flow_window=1)

@@ -30,13 +30,16 @@ L_NOZZLE = 7e-3
 R_EXIT = 0.14e-3
 
 
-def _solve(spec: NozzleMeshSpec, gauge: float, ambient: float, iterations: int):
+def _solve(spec: NozzleMeshSpec, gauge: float, ambient: float, iterations: int | None = None):
+    """The steady state by the default (implicit) solver and its own iteration limits, or
+    ``iterations`` explicit local-time-stepping iterations."""
     mesh = nozzle_mesh(spec)
     params = GasParams(inlet_total_pressure=gauge + P_AMB, ambient_pressure=ambient)
     model = GasModel(mesh, params)
     nozzle_initial_guess(model, spec.nozzle_length)
-    result = model.solve_steady(max_iterations=iterations)
-    return model, result
+    if iterations is None:
+        return model, model.solve_steady()
+    return model, model.solve_steady(solver="explicit", max_iterations=iterations)
 
 
 def _report(model: GasModel, record) -> dict[str, float]:
@@ -63,7 +66,7 @@ def test_coarse_nozzle_choked_mass_flow_and_free_jet(record_property):
     # measured on this mesh: ṁ = 0.0814 g/s (−1.9 % from Fanno), −0.05 % at −20 % ambient,
     # centreline Mach up to 2.27 in the first 0.5 mm
     gauge = 0.60e6
-    model, result = _solve(COARSE, gauge, P_AMB, 2000)
+    model, result = _solve(COARSE, gauge, P_AMB)
     rep = _report(model, record_property)
     assert np.isfinite(result.residual)
     fanno = FANNO[gauge]
@@ -71,6 +74,8 @@ def test_coarse_nozzle_choked_mass_flow_and_free_jet(record_property):
     # under-expanded free jet: M > 1.3 on the axis within 0.5 mm of the exit
     assert rep["max_centerline_mach_free_jet"] > 1.3
     # choked: the same iterations with a 20 % lower ambient pressure
+    # (explicit: on this 2-cells-per-radius mesh the free jet at the lower ambient pressure does
+    # not settle, and the implicit iteration carries its unsteadiness into the nozzle)
     low, _ = _solve(COARSE, gauge, 0.8 * P_AMB, 2000)
     m_low = -low.mass_flow_rates()["inlet"]
     record_property("air_mass_flow_rate_low_ambient", m_low)
@@ -81,7 +86,7 @@ def test_coarse_nozzle_choked_mass_flow_and_free_jet(record_property):
 def default_mesh_060():
     """Steady state at 0.60 MPa on the default mesh from the standard initial guess."""
     spec = NozzleMeshSpec()
-    model, result = _solve(spec, 0.60e6, P_AMB, 12000)
+    model, result = _solve(spec, 0.60e6, P_AMB)
     return spec, model.get_state(), result
 
 

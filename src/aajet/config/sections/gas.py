@@ -22,6 +22,7 @@ LIMITERS = ("venkatakrishnan", "none")
 TURBULENCE_MODELS = ("k_epsilon", "laminar")
 PRESSURE_TERMS = ("model_b", "model_a")
 TIME_INTEGRATORS = ("ssp_rk3", "ssp_rk2")
+STEADY_SOLVERS = ("implicit", "explicit")
 
 
 @dataclass(frozen=True)
@@ -91,16 +92,34 @@ class GasSection(Section):
         "ssp_rk3", TIME_INTEGRATORS, "explicit strong-stability-preserving Runge-Kutta scheme"
     )
     cfl: float = quantity(0.8, DIMENSIONLESS, "", "CFL number of the coupled run", gt=0.0, le=2.0)
+    steady_solver: str = choice(
+        "implicit",
+        STEADY_SOLVERS,
+        "solver of the gas-only steady phase: implicit (backward Euler in local pseudo-time, "
+        "Newton-Krylov with a first-order Jacobian) or explicit (local time stepping)",
+    )
     steady_cfl: float = quantity(
         0.8,
         DIMENSIONLESS,
         "",
-        "CFL number of the gas-only steady phase (local time stepping)",
+        "CFL number of the explicit steady solver (local time stepping)",
         gt=0.0,
         le=2.0,
     )
     steady_max_iterations: int = integer(
-        20000, "iteration limit of the gas-only steady phase", ge=1, le=10_000_000
+        20000, "iteration limit of the explicit steady solver", ge=1, le=10_000_000
+    )
+    implicit_max_iterations: int = integer(
+        500, "iteration limit of the implicit steady solver", ge=1, le=1_000_000
+    )
+    implicit_cfl_max: float = quantity(
+        40.0,
+        DIMENSIONLESS,
+        "",
+        "largest pseudo-time CFL number of the implicit steady solver (it starts at 10 and "
+        "grows while the residual falls)",
+        ge=10.0,
+        le=1e6,
     )
     steady_tolerance: float = quantity(
         1e-6,
@@ -154,6 +173,13 @@ class GasSection(Section):
     sutherland_constant: float = quantity(
         110.4, TEMPERATURE, "K", "Sutherland's law: Sutherland temperature S", ge=0.0, le=2000.0
     )
+
+    @property
+    def steady_iteration_limit(self) -> int:
+        """Iteration limit of the configured steady solver."""
+        if self.steady_solver == "implicit":
+            return self.implicit_max_iterations
+        return self.steady_max_iterations
 
     @property
     def inlet_total_pressure_absolute(self) -> float:
