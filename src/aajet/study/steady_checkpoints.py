@@ -8,8 +8,9 @@ the solve cleanly after a checkpoint when Ctrl-C or SIGTERM came
 (:class:`aajet.study.interrupts.DeferredInterrupt`). ``--resume`` restores the newest valid gas
 checkpoint of the same gas settings (key :func:`aajet.study.gas_stage.gas_cache_key`) and goes
 on to the solver's iteration limit in all (``gas.implicit_max_iterations`` or
-``gas.steady_max_iterations``). The convergence tests restart with the resumed solve: the relative residual is taken against the largest residual seen since the resume and
-the mass-flow window fills again.
+``gas.steady_max_iterations``). The convergence tests restart with the resumed solve: the
+relative residual is taken against the largest residual seen since the resume and the
+mass-flow window fills again.
 
 Once solved, the state goes into the gas cache in the layout :func:`aajet.study.gas_stage.
 steady_gas` reads (so later runs reuse it) and the gas checkpoints are deleted. A cache hit
