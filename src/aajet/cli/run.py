@@ -125,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
         if args.gas_only:
             summary = run_gas_only(
                 case, out, args.max_iterations, progress=progress, resume=args.resume,
-                overwrite=args.overwrite,
+                overwrite=args.overwrite, gas_cache=args.gas_cache,
             )  # fmt: skip
             _print_gas_summary(summary, out)
         else:
@@ -197,11 +197,14 @@ def run_gas_only(
     progress: bool = True,
     resume: bool = False,
     overwrite: bool = False,
+    gas_cache: Path | str | None = None,
 ) -> dict[str, Any]:
     """Steady gas solution of ``case`` written to ``out``; returns the summary dictionary.
 
-    The case is checked first and the solve checkpoints itself in ``out`` (``resume``
-    continues it; a folder holding checkpoints needs ``resume`` or ``overwrite``).
+    The case is checked first. The state comes from the gas cache (``gas_cache``, default
+    ``<out>/../.gas_cache``, the one ``aajet run`` uses) when it is there; else the solve
+    checkpoints itself in ``out`` (``resume`` continues it; a folder holding checkpoints needs
+    ``resume`` or ``overwrite``) and a converged state is cached for later runs.
     """
     from aajet import __version__
     from aajet.config import case_to_toml
@@ -211,16 +214,18 @@ def run_gas_only(
     from aajet.study.gas_outputs import write_gas_outputs
     from aajet.study.interrupts import sigterm_as_interrupt
     from aajet.study.preflight import preflight
-    from aajet.study.steady_checkpoints import solve_gas_checkpointed
+    from aajet.study.steady_checkpoints import steady_gas_checkpointed
     from aajet.study.threads import numba_threads
 
     preflight(case)
     prepare_run_folder(out, resume=resume, overwrite=overwrite)
     with sigterm_as_interrupt(), numba_threads(case.run.threads):
         mesh = build_mesh(case.mesh)
-        model, summary = solve_gas_checkpointed(
-            case, mesh, out, max_iterations=max_iterations, progress=progress, resume=resume
-        )
+        cache = Path(gas_cache) if gas_cache is not None else Path(out).parent / ".gas_cache"
+        model, summary = steady_gas_checkpointed(
+            case, mesh, out, cache, max_iterations=max_iterations, progress=progress,
+            resume=resume,
+        )  # fmt: skip
     write_gas_outputs(model, case, out, summary)
     atomic_write_text(out / "case.resolved.toml", f"# aajet {__version__}\n" + case_to_toml(case))
     shutil.rmtree(out / GAS_CHECKPOINT_FOLDER, ignore_errors=True)  # solved: outputs written
@@ -231,6 +236,8 @@ def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
     state = "NOT converged"
     if s["converged"]:
         state = f"converged ({s.get('convergence_criterion') or 'residual'} test)"
+    if s.get("from_cache"):
+        state += f", from the cache {s.get('cache_key', '')}"
     print(
         f"gas steady state {state} after {s['iterations']} iterations "
         f"(residual {s['residual']:.2e}, imbalance {s['mass_flow_imbalance']:.2e}), "

@@ -183,6 +183,7 @@ class GasRelaxation:
         self.updates += 1
         self.iterations += done
         self.last_ratio = ratio
+        gas.last_residual = ratio if math.isfinite(ratio) else None
         if math.isfinite(ratio):
             self.ratio_sum += ratio
             self.ratio_max = max(self.ratio_max, ratio)

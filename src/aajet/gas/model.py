@@ -105,6 +105,9 @@ class GasModel:
         self._setup_boundaries()
         self.time = 0.0
         self.iteration = 0
+        #: residual of the last relaxation of a quasi-steady coupled gas: RMS momentum residual
+        #: over RMS particle source [-] (None otherwise; :mod:`aajet.coupling.gas_relaxation`)
+        self.last_residual: float | None = None
         self.set_uniform(params.ambient_pressure, params.ambient_temperature)
         logger.info(
             "gas model on %s: %d cells, %s, %s, %s, %s",

@@ -78,6 +78,7 @@ def gas_summary(
         "ambient_pressure": p.ambient_pressure,
         "converged": bool(result.converged),
         "convergence_criterion": result.criterion,
+        "steady_solver": getattr(result, "solver", "explicit"),
         "iterations": int(result.iterations),
         "residual": float(result.residual),
         "mass_flow_change": (
@@ -195,7 +196,9 @@ def steady_gas(
             logger.warning("cached gas state %s does not match the mesh; recomputing", latest)
     model, summary = solve_gas(case, mesh, max_iterations=max_iterations, progress=progress)
     summary = dict(summary, from_cache=False, cache_key=key)
-    if manager is not None:
+    if manager is not None and not summary["converged"]:
+        logger.warning("the unconverged steady gas state is not cached")
+    elif manager is not None:
         manager.write(
             {"gas": model.get_state(), "summary": summary, "aajet_version": __version__},
             time=0.0, step=int(summary["iterations"]), case_name=case.case.name, fingerprint=key,

@@ -39,6 +39,30 @@ logger = logging.getLogger(__name__)
 CENTERLINE_RADIUS = CENTRELINE_FRACTION
 
 
+def coupled_air_mass_flow(monitor_csv: Path, statistics_start: float) -> dict[str, Any]:
+    """Time average over the statistics window of the air mass flow of the coupled run,
+    through the nozzle inlet and out through the open boundaries [kg/s], from the rows of
+    ``monitor.csv`` (one per ``output.every``), with the standard error of the mean of the rows
+    (``None`` without rows in the window)."""
+    from aajet.study.monitor import read_monitor
+
+    out: dict[str, Any] = {"samples": 0}
+    if not Path(monitor_csv).is_file():
+        return out
+    rows = read_monitor(monitor_csv)
+    keep = np.asarray(rows["time_s"]) >= statistics_start - 1e-15
+    for name, column in (("inlet_kg_per_s", "inlet_air_mass_flow_kg_per_s"),
+                         ("outlet_kg_per_s", "outlet_air_mass_flow_kg_per_s")):  # fmt: skip
+        values = np.asarray(rows[column], dtype=float)[keep]
+        values = values[np.isfinite(values)]
+        out["samples"] = int(values.size)
+        out[name] = float(values.mean()) if values.size else None
+        out[name.replace("_kg_per_s", "_sem_kg_per_s")] = (
+            float(values.std(ddof=1) / np.sqrt(values.size)) if values.size > 1 else None
+        )
+    return out
+
+
 def write_results(
     case: Case,
     out: Path,
@@ -103,6 +127,18 @@ def write_results(
     )
     summary = build_summary(exit_stats, jet_stats, axial, gas_exit, run=run)
     summary["gas_steady_state"] = gas_info
+    summary["coupled_air_mass_flow"] = coupled_air_mass_flow(stats_dir / "monitor.csv", t_stat)
+    relaxation = getattr(model, "relaxation", None)
+    if relaxation is not None:
+        summary["quasi_steady_gas"] = {
+            "source_filter_time_s": relaxation.settings.filter_time,
+            "gas_update_interval_s": relaxation.settings.update_interval,
+            "updates": relaxation.updates,
+            "iterations": relaxation.iterations,
+            "residual_ratio_mean": relaxation.ratio_mean,
+            "residual_ratio_max": relaxation.ratio_max,
+            "residual_ratio_tolerance": relaxation.settings.tolerance,
+        }
     # the headline numbers also at the top level
     for key in ("simulated_time_s", "wall_time_s", "particles_injected", "particles_in_domain",
                 "particles_exited", "air_mass_flow_rate", "status"):  # fmt: skip

@@ -204,8 +204,9 @@ def steady_gas_checkpointed(
 ) -> tuple[GasModel, dict[str, Any]]:
     """The steady gas of ``case``: from the cache when there, else solved with checkpoints.
 
-    The cache layout is that of :func:`aajet.study.gas_stage.steady_gas`; the gas checkpoints
-    of ``out`` are deleted once the state is cached (or, without a cache, kept).
+    The cache layout is that of :func:`aajet.study.gas_stage.steady_gas`; only a converged
+    state is cached, and the gas checkpoints of ``out`` are deleted once it is (without a
+    cache, or unconverged, they are kept).
 
     Returns
     -------
@@ -220,7 +221,11 @@ def steady_gas_checkpointed(
     model, summary = solve_gas_checkpointed(case, mesh, out, max_iterations, progress, resume)
     key = gas_cache_key(case)
     summary = dict(summary, from_cache=False, cache_key=key)
-    if cache_dir is not None:
+    if cache_dir is not None and not summary["converged"]:
+        # an unconverged state is not reused by later runs and sweep cases (its key does not
+        # know the iteration limit): it stays this run's, labelled in its summary
+        logger.warning("the unconverged steady gas state is not cached")
+    elif cache_dir is not None:
         manager = CheckpointManager(Path(cache_dir) / key, keep_last=1)
         manager.write(
             {"gas": model.get_state(), "summary": summary, "aajet_version": __version__},

@@ -55,8 +55,11 @@ def _shock_position(z: np.ndarray, pm: np.ndarray) -> float:
     return float(z[j - 1] + (mid - pm[j - 1]) / (pm[j] - pm[j - 1]) * (z[j] - z[j - 1]))
 
 
-@pytest.mark.parametrize("flux", ["ausm_plus_up", "hllc"])
-def test_normal_shock_position_and_choked_mass_flow(nozzle_only, flux, record_property):
+@pytest.mark.parametrize(
+    ("flux", "solver"),
+    [("ausm_plus_up", "implicit"), ("ausm_plus_up", "explicit"), ("hllc", "implicit")],
+)
+def test_normal_shock_position_and_choked_mass_flow(nozzle_only, flux, solver, record_property):
     profile = _profile()
     mesh, unit_area = nozzle_only(profile, 4, 2, 56)
     z_target = L_CONV + 0.5 * L_DIV
@@ -79,7 +82,10 @@ def test_normal_shock_position_and_choked_mass_flow(nozzle_only, flux, record_pr
     u = np.zeros((mesh.n_cells, 3))
     u[:, 2] = mach * np.sqrt(1.4 * 287.05 * t)
     model.set_primitive(p / (287.05 * t), u, p)
-    result = model.solve_steady(max_iterations=2500, tolerance=1e-5)
+    limits = {"max_iterations": 2500} if solver == "explicit" else {}
+    result = model.solve_steady(solver=solver, tolerance=1e-5, **limits)
+    record_property("iterations", result.iterations)
+    assert result.solver == solver  # the implicit solve converged by itself (no fallback)
 
     a_shock = shock_area_ratio(EXIT_AREA_RATIO, p_back / P0)
     z_ref = brentq(lambda z: float(profile(z) / R_T) ** 2 - a_shock, L_CONV, L_CONV + L_DIV)
