@@ -360,10 +360,15 @@ class GasModel:
             from aajet.gas.steady import solve_steady
 
             result = solve_steady_implicit(self, **kwargs)
-            if result.converged or not self.params.implicit_explicit_fallback:
+            limit = kwargs.get("max_iterations")
+            more_allowed = self.params.steady_max_iterations
+            if limit is not None:  # a limit given by the caller bounds both solvers together
+                more_allowed = int(limit) - result.iterations
+            if result.converged or not self.params.implicit_explicit_fallback or more_allowed < 1:
                 return result
             # not converged (a case the implicit iteration cannot settle, e.g. an unsteady
-            # mode): the explicit solver continues from the best implicit iterate
+            # mode): the explicit solver continues from the best implicit iterate, within
+            # gas.steady_max_iterations or what is left of the caller's max_iterations
             logger.warning(
                 "implicit steady solve not converged after %d iterations (residual %.3g): "
                 "continuing with the explicit solver", result.iterations, result.residual,
@@ -371,7 +376,7 @@ class GasModel:
             explicit_kwargs = {k: v for k, v in kwargs.items()
                                if k in ("callback", "callback_every", "tolerance",
                                         "mass_flow_tolerance", "mass_flow_change")}  # fmt: skip
-            more = solve_steady(self, **explicit_kwargs)
+            more = solve_steady(self, max_iterations=more_allowed, **explicit_kwargs)
             return dataclasses.replace(
                 more, iterations=result.iterations + more.iterations,
                 wall_time_s=result.wall_time_s + more.wall_time_s, solver="implicit+explicit",

@@ -21,7 +21,7 @@ def test_banner_comes_first_then_mesh_then_gas_then_the_monitor_lines(tiny_run):
                         "0.4 ms)")  # fmt: skip
     assert lines[1] == f"  output folder: {tiny_run.out}"
     assert lines[2].startswith("  gas: steady state not cached (cache miss): solved first, at "
-                               "most 8,000 iterations, then cached in ")  # fmt: skip
+                               "most 500 implicit iterations, then cached in ")  # fmt: skip
     mesh = next(i for i, line in enumerate(lines) if line.startswith("  mesh: "))
     cells = tiny_run.summary["run"]["mesh_cells"]
     assert lines[mesh].startswith(f"  mesh: {cells:,} cells")
@@ -59,14 +59,30 @@ def test_monitor_csv_has_a_row_per_output_interval_and_reads_back(tiny_run):
     assert printed[-1].startswith(f"  t = 4.0 µs: particles injected {s['particles_injected']}")
 
 
-def test_gas_residual_column_is_empty_unless_the_gas_reports_one(tiny_run):
-    from aajet.gas import GasModel
-
+def test_summary_has_the_coupled_air_mass_flow_of_the_statistics_window(tiny_run):
+    # the time average of the monitor rows from statistics_start on (1 µs: rows 1–4 µs), with
+    # the standard error of those rows; the inlet flow stays near the steady-state rate
     rows = read_monitor(tiny_run.out / "statistics" / "monitor.csv")
-    if hasattr(GasModel, "last_residual"):
-        assert np.isfinite(rows["gas_residual"][1:]).all()
-    else:
-        assert np.isnan(rows["gas_residual"]).all()
+    keep = rows["time_s"] >= 1e-6 - 1e-15
+    flow = tiny_run.summary["coupled_air_mass_flow"]
+    inlet = rows["inlet_air_mass_flow_kg_per_s"][keep]
+    assert flow["samples"] == int(keep.sum()) == 4
+    assert flow["inlet_kg_per_s"] == pytest.approx(float(inlet.mean()), rel=1e-12)
+    assert flow["inlet_sem_kg_per_s"] == pytest.approx(
+        float(inlet.std(ddof=1) / np.sqrt(inlet.size)), rel=1e-12
+    )
+    outlet = rows["outlet_air_mass_flow_kg_per_s"][keep]
+    assert flow["outlet_kg_per_s"] == pytest.approx(float(outlet.mean()), rel=1e-12)
+    assert flow["inlet_kg_per_s"] == pytest.approx(tiny_run.summary["air_mass_flow_rate"], rel=0.1)
+
+
+def test_gas_residual_column_is_the_quasi_steady_relaxation_ratio(tiny_run):
+    # the quickstart's quasi-steady gas reports, per update, RMS momentum residual over RMS
+    # filtered particle source; empty before the first update with a particle source (the
+    # first update, in the first step, has none yet; the next is 1 µs later)
+    rows = read_monitor(tiny_run.out / "statistics" / "monitor.csv")
+    assert np.isnan(rows["gas_residual"][:2]).all()
+    assert np.isfinite(rows["gas_residual"][2:]).all() and (rows["gas_residual"][2:] > 0).all()
 
 
 def test_sessions_and_the_total_wall_time(tiny_run):
