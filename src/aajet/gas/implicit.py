@@ -490,6 +490,15 @@ class CflRamp:
         self._stalled = 0
         self._last = math.inf
 
+    def state(self) -> np.ndarray:
+        """The ramp's state (CFL, ceiling, best and last residual, stalled count) as an array."""
+        return np.array([self.cfl, self.ceiling, self._best, self._last, self._stalled], float)
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore :meth:`state`."""
+        self.cfl, self.ceiling, self._best, self._last = (float(x) for x in state[:4])
+        self._stalled = int(state[4])
+
     def cut_now(self) -> float:
         """Cut the CFL after a failed iteration; returns the new CFL."""
         self.cfl = max(self.cut * self.cfl, self.cfl_min)
@@ -528,6 +537,7 @@ def solve_steady_implicit(
     mass_flow_window: int | None = None,
     mass_flow_change: float | None = None,
     newton_switch: float | None = None,
+    resume_state: dict | None = None,
 ) -> SteadyResult:
     """Iterate ``model`` (a :class:`~aajet.gas.model.GasModel`) to a steady state implicitly.
 
@@ -550,6 +560,15 @@ def solve_steady_implicit(
         Relative residual below which the linear systems use the Jacobian of the full scheme
         (Jacobian-free Newton–Krylov) instead of the assembled first-order one (default
         ``params.implicit_newton_switch``; ≥ 1: from the start).
+    resume_state : dict, optional
+        :attr:`model.steady_solver_state` as a checkpoint stored it: the solve continues
+        exactly as the uninterrupted one would (CFL ramp, residual scale, best iterate,
+        frozen limiter, residual history).
+
+    The solver's state after every iteration is kept in ``model.steady_solver_state``
+    (``solver = "implicit"``; references to live arrays, copy them to store them), so that a
+    checkpoint written by ``callback`` can resume the solve bit for bit; the callback runs at
+    the end of an iteration, after the CFL update.
 
     Returns
     -------
@@ -565,10 +584,8 @@ def solve_steady_implicit(
     mchange = p.steady_mass_flow_change if mass_flow_change is None else float(mass_flow_change)
     newton_switch = p.implicit_newton_switch if newton_switch is None else float(newton_switch)
     ramp = ramp or CflRamp(cfl_start=p.implicit_cfl_start, cfl_max=p.implicit_cfl_max)
-    cfl = ramp.cfl
     stepper = ImplicitStepper(model)
     stepper.matrix_free = newton_switch >= 1.0
-    history = np.zeros((max_iterations, 5))
     r_max = 0.0
     rel = 1.0
     imbalance = 0.0
@@ -577,6 +594,20 @@ def solve_steady_implicit(
     backup = model.q.copy()
     best = model.q.copy()
     r_best = math.inf
+    done = np.zeros((0, 5))  # history of the iterations before a resume
+    if resume_state is not None:
+        ramp.set_state(np.asarray(resume_state["ramp"], dtype=np.float64))
+        r_max, r_best = float(resume_state["r_max"]), float(resume_state["r_best"])
+        best[:] = resume_state["best_q"]
+        stepper.matrix_free = bool(resume_state["matrix_free"])
+        model.freeze_limiter = bool(resume_state["freeze_limiter"])
+        if model.freeze_limiter:
+            model._psi[...] = resume_state["limiter"]
+        done = np.asarray(resume_state["history"], dtype=np.float64).reshape(-1, 5)
+    cfl = ramp.cfl
+    first = done.shape[0]
+    history = np.zeros((first + max_iterations, 5))
+    history[:first] = done
     t0 = time.perf_counter()
     it = 0
     for it in range(1, max_iterations + 1):
@@ -609,30 +640,38 @@ def solve_steady_implicit(
         inflow = -float(m[m < 0.0].sum())
         outflow = float(m[m > 0.0].sum())
         imbalance = abs(inflow - outflow) / inflow if inflow > 0.0 else 0.0
-        history[it - 1] = (model.iteration - 1, rel, imbalance, inflow, cfl)
+        row = first + it
+        history[row - 1] = (model.iteration - 1, rel, imbalance, inflow, cfl)
         if not model.freeze_limiter and rel < freeze:
             model.freeze_limiter = True
             logger.info("limiter frozen at iteration %d (residual %.3g)", it, rel)
         if not stepper.matrix_free and rel < newton_switch:
             stepper.matrix_free = True
             logger.info("Jacobian-free Newton–Krylov from iteration %d (residual %.3g)", it, rel)
-        change = mass_flow_test(history[:it, 3], window, inflow)
-        if it >= min_iterations and imbalance < mtol:
+        change = mass_flow_test(history[:row, 3], window, inflow)
+        if first + it >= min_iterations and imbalance < mtol:
             if rel < tolerance:
                 criterion = "residual"
             elif mchange > 0.0 and change < mchange:
                 criterion = "mass_flow"
+        if not criterion:
+            logger.debug(
+                "implicit it %d: residual %.3e, CFL %.3g, GMRES %d (%.2g), relaxed %.3g "
+                "(α ≥ %.3g)", it, rel, cfl, info.krylov_iterations, info.krylov_residual,
+                info.relaxed_fraction, info.min_alpha,
+            )  # fmt: skip
+            cfl = ramp.update(r, info.relaxed_fraction)
+        model.steady_solver_state = {
+            "solver": "implicit", "ramp": ramp.state(), "r_max": r_max, "r_best": r_best,
+            "best_q": best, "matrix_free": stepper.matrix_free,
+            "freeze_limiter": model.freeze_limiter, "limiter": model._psi,
+            "history": history[:row],
+        }  # fmt: skip
         if callback is not None and (it % callback_every == 0 or criterion):
             callback(SteadyProgress(model.iteration, rel, info.residuals, inflow, outflow,
                                     imbalance))  # fmt: skip
         if criterion:
             break
-        logger.debug(
-            "implicit it %d: residual %.3e, CFL %.3g, GMRES %d (%.2g), relaxed %.3g (α ≥ %.3g)",
-            it, rel, cfl, info.krylov_iterations, info.krylov_residual,
-            info.relaxed_fraction, info.min_alpha,
-        )  # fmt: skip
-        cfl = ramp.update(r, info.relaxed_fraction)
     converged = bool(criterion)
     if not converged and np.isfinite(r_best):
         model.q[:] = best  # not converged: return the best iterate, not the last
@@ -646,5 +685,5 @@ def solve_steady_implicit(
         imbalance, wall,
     )  # fmt: skip
     model.evaluate_residual()
-    return SteadyResult(converged, it, rel, imbalance, wall, history[:it].copy(), criterion,
-                        change, "implicit")  # fmt: skip
+    return SteadyResult(converged, it, rel, imbalance, wall, history[first:first + it].copy(),
+                        criterion, change, "implicit")  # fmt: skip

@@ -108,6 +108,9 @@ class GasModel:
         #: residual of the last relaxation of a quasi-steady coupled gas: RMS momentum residual
         #: over RMS particle source [-] (None otherwise; :mod:`aajet.coupling.gas_relaxation`)
         self.last_residual: float | None = None
+        #: state of the steady solver after its last iteration, for a checkpoint that resumes
+        #: it bit for bit (:func:`aajet.gas.implicit.solve_steady_implicit`); None before
+        self.steady_solver_state: dict | None = None
         self.set_uniform(params.ambient_pressure, params.ambient_temperature)
         logger.info(
             "gas model on %s: %d cells, %s, %s, %s, %s",
@@ -346,12 +349,15 @@ class GasModel:
         self.iteration += 1
         return float(dt)
 
-    def solve_steady(self, solver: str | None = None, **kwargs: object):  # noqa: ANN201
+    def solve_steady(
+        self, solver: str | None = None, resume_state: dict | None = None, **kwargs: object
+    ):  # noqa: ANN201
         """Iterate to a steady state with ``solver`` (default ``params.steady_solver``):
         ``implicit`` (:func:`aajet.gas.implicit.solve_steady_implicit`, Newton–Krylov in
         pseudo-time) or ``explicit`` (:func:`aajet.gas.steady.solve_steady`, local time
-        stepping). Keyword arguments go to that function; returns its
-        :class:`~aajet.gas.steady.SteadyResult`."""
+        stepping). ``resume_state`` is :attr:`steady_solver_state` of a checkpoint of an
+        interrupted solve (the solve goes on as the uninterrupted one would); other keyword
+        arguments go to that function. Returns its :class:`~aajet.gas.steady.SteadyResult`."""
         solver = self.params.steady_solver if solver is None else solver
         if solver == "implicit":
             import dataclasses
@@ -359,24 +365,35 @@ class GasModel:
             from aajet.gas.implicit import solve_steady_implicit
             from aajet.gas.steady import solve_steady
 
-            result = solve_steady_implicit(self, **kwargs)
             limit = kwargs.get("max_iterations")
-            more_allowed = self.params.steady_max_iterations
-            if limit is not None:  # a limit given by the caller bounds both solvers together
-                more_allowed = int(limit) - result.iterations
-            if result.converged or not self.params.implicit_explicit_fallback or more_allowed < 1:
-                return result
-            # not converged (a case the implicit iteration cannot settle, e.g. an unsteady
-            # mode): the explicit solver continues from the best implicit iterate, within
-            # gas.steady_max_iterations or what is left of the caller's max_iterations
-            logger.warning(
-                "implicit steady solve not converged after %d iterations (residual %.3g): "
-                "continuing with the explicit solver", result.iterations, result.residual,
-            )  # fmt: skip
+            if resume_state is not None and resume_state.get("solver") == "explicit":
+                # interrupted in the explicit fallback: that goes on
+                result = None
+                more_allowed = self.params.steady_max_iterations if limit is None else int(limit)
+            else:
+                result = solve_steady_implicit(self, resume_state=resume_state, **kwargs)
+                more_allowed = self.params.steady_max_iterations
+                if limit is not None:  # a limit given by the caller bounds both solvers
+                    more_allowed = int(limit) - result.iterations
+                if (result.converged or not self.params.implicit_explicit_fallback
+                        or more_allowed < 1):  # fmt: skip
+                    return result
+                # not converged (a case the implicit iteration cannot settle, e.g. an
+                # unsteady mode): the explicit solver continues from the best implicit
+                # iterate, within gas.steady_max_iterations or what is left of the caller's
+                # max_iterations
+                logger.warning(
+                    "implicit steady solve not converged after %d iterations (residual "
+                    "%.3g): continuing with the explicit solver", result.iterations,
+                    result.residual,
+                )  # fmt: skip
+            self.steady_solver_state = {"solver": "explicit"}
             explicit_kwargs = {k: v for k, v in kwargs.items()
                                if k in ("callback", "callback_every", "tolerance",
                                         "mass_flow_tolerance", "mass_flow_change")}  # fmt: skip
             more = solve_steady(self, max_iterations=more_allowed, **explicit_kwargs)
+            if result is None:
+                return dataclasses.replace(more, solver="implicit+explicit")
             return dataclasses.replace(
                 more, iterations=result.iterations + more.iterations,
                 wall_time_s=result.wall_time_s + more.wall_time_s, solver="implicit+explicit",
@@ -384,6 +401,7 @@ class GasModel:
         if solver == "explicit":
             from aajet.gas.steady import solve_steady
 
+            self.steady_solver_state = {"solver": "explicit"}
             return solve_steady(self, **kwargs)
         raise ValueError(f"steady solver {solver!r} is unknown; known: implicit, explicit")
 

@@ -8,9 +8,12 @@ the solve cleanly after a checkpoint when Ctrl-C or SIGTERM came
 (:class:`aajet.study.interrupts.DeferredInterrupt`). ``--resume`` restores the newest valid gas
 checkpoint of the same gas settings (key :func:`aajet.study.gas_stage.gas_cache_key`) and goes
 on to the solver's iteration limit in all (``gas.implicit_max_iterations`` or
-``gas.steady_max_iterations``). The convergence tests restart with the resumed solve: the
-relative residual is taken against the largest residual seen since the resume and the
-mass-flow window fills again.
+``gas.steady_max_iterations``). A checkpoint also holds the steady solver's own state
+(:attr:`aajet.gas.GasModel.steady_solver_state`: for the implicit solver its CFL ramp, residual
+scale, best iterate, frozen limiter and history), so that the resumed solve is the
+uninterrupted one bit for bit; the explicit solver's convergence tests restart with the
+resumed solve (the relative residual against the largest residual seen since the resume, the
+mass-flow window filling again).
 
 Once solved, the state goes into the gas cache in the layout :func:`aajet.study.gas_stage.
 steady_gas` reads (so later runs reuse it) and the gas checkpoints are deleted. A cache hit
@@ -86,8 +89,20 @@ def _restore(model: GasModel, out: Path, key: str) -> bool:
         target = getattr(model, name, None)
         if isinstance(target, np.ndarray) and target.shape == np.shape(value):
             target[...] = value
+    solver = data.get("gas_solver")
+    if solver is not None:
+        model.steady_solver_state = {name: np.asarray(value) for name, value in solver.items()}
+        model.steady_solver_state["solver"] = str(np.asarray(solver["solver"]).astype(str))
     logger.info("steady gas resumed from %s at iteration %d", path, model.iteration)
     return True
+
+
+def _solver_state(model: GasModel) -> dict[str, Any]:
+    """A copy of the steady solver's state (:attr:`GasModel.steady_solver_state`) in types a
+    checkpoint stores (arrays and strings)."""
+    state = model.steady_solver_state or {}
+    return {name: value if isinstance(value, str) else np.array(value)
+            for name, value in state.items()}  # fmt: skip
 
 
 def _lagged(model: GasModel) -> dict[str, np.ndarray]:
@@ -137,6 +152,7 @@ def solve_gas_checkpointed(
     exit_radius = 0.5 * float(case.mesh.nozzle_diameter)
     if not (resume and _restore(model, Path(out), key)):
         nozzle_initial_guess(model, nozzle_length)
+    resume_state = model.steady_solver_state
     first = int(model.iteration)
     n_max = params.steady_iteration_limit if max_iterations is None else int(max_iterations)
     remaining = max(1, n_max - first)
@@ -152,6 +168,9 @@ def solve_gas_checkpointed(
             return None
         state = {"gas": model.get_state(), "gas_lagged": _lagged(model),
                  "aajet_version": __version__}  # fmt: skip
+        solver = _solver_state(model)
+        if solver:
+            state["gas_solver"] = solver
         path = manager.write(state, time=0.0, step=int(model.iteration), case_name=case.name,
                              fingerprint=key)  # fmt: skip
         last["checkpoint"] = int(model.iteration)
@@ -175,7 +194,8 @@ def solve_gas_checkpointed(
 
         try:
             result = model.solve_steady(
-                max_iterations=remaining, callback=report, callback_every=CALLBACK_EVERY
+                max_iterations=remaining, callback=report, callback_every=CALLBACK_EVERY,
+                resume_state=resume_state,
             )
         finally:
             if bar is not None:

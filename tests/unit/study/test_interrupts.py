@@ -133,7 +133,9 @@ def test_sigint_in_the_steady_gas_checkpoints_it_and_resume_continues(tmp_path, 
     assert summary["status"] == "completed"
     state = summary["gas_steady_state"]
     assert state["iterations"] == iteration + 40 and state["resumed_from_iteration"] == iteration
-    assert not gas.exists()  # solved and cached: its checkpoints are no longer needed
+    # tolerance 1e-12: not converged, so not cached, and its checkpoints stay for a later resume
+    assert state["converged"] is False and state["from_cache"] is False
+    assert gas.is_dir()
 
 
 def test_overwrite_deletes_the_checkpoints_and_starts_again(tmp_path):

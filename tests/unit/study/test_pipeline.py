@@ -18,7 +18,10 @@ TINY = [
     "--set", 'output.every="1 us"',
     "--set", 'output.fields_every="2 us"',
     "--set", 'particles.mass_flow_rate="0.5 g/s"',
-    "--max-iterations", "60",
+    # a loose convergence test (the gas physics is checked in tests/*/gas): converged in ≈ 80
+    # implicit iterations, so that the second run below can find it in the cache
+    "--set", "gas.steady_tolerance=1e-3",
+    "--max-iterations", "150",
     "--no-progress",
 ]  # fmt: skip
 
