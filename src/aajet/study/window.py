@@ -70,7 +70,8 @@ def window_statistics(run_dir: Path | str, start: float, end: float) -> dict[str
         out[name] = {
             "crossings": stats.crossings,
             "mean_u_z": (stats.mean_axial_velocity, stats.mean_axial_velocity_sem),
-            "centerline_u_z": (stats.centerline_axial_velocity, stats.centerline_axial_velocity_sem),
+            "centerline_u_z": (stats.centerline_axial_velocity,
+                               stats.centerline_axial_velocity_sem),
             "region_shares": list(zip(stats.regions.fraction.tolist(),
                                       stats.regions.fraction_sem.tolist(), strict=True)),
             "flux_profile": list(zip(stats.concentration.flux.tolist(),
@@ -96,7 +97,8 @@ def window_comparison(run_a: Path | str, run_b: Path | str, start: float,
     rows = []
     for plane in ("exit", "free_jet"):
         for key in ("mean_u_z", "centerline_u_z"):
-            rows.append((plane, key, a[plane][key], b[plane][key], _z(a[plane][key], b[plane][key])))
+            va, vb = a[plane][key], b[plane][key]
+            rows.append((plane, key, va, vb, _z(va, vb)))
         for i, (ra, rb) in enumerate(zip(a[plane]["region_shares"], b[plane]["region_shares"],
                                          strict=True)):  # fmt: skip
             rows.append((plane, f"region {i + 1} share", ra, rb, _z(ra, rb)))
@@ -112,7 +114,8 @@ def window_comparison(run_a: Path | str, run_b: Path | str, start: float,
 def _markdown(result: dict[str, Any], name_a: str, name_b: str) -> str:
     lines = [f"window {result['start_s'] * 1e3:.3g}–{result['end_s'] * 1e3:.3g} ms; crossings "
              f"{result['crossings']}", "",
-             f"| plane | quantity | {name_a} | {name_b} | difference / SE |", "|---|---|---|---|---|"]
+             f"| plane | quantity | {name_a} | {name_b} | difference / SE |",
+             "|---|---|---|---|---|"]
     for plane, key, va, vb, z in result["rows"]:
         if vb is None:
             lines.append(f"| {plane} | {key} | {va[0]} of {va[1]} | | |")
