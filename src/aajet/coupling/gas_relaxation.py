@@ -59,9 +59,12 @@ class RelaxationSettings:
     max_iterations : int
         Largest number of gas iterations per update.
     jacobian_every : int
-        Updates between two assemblies of the implicit matrix (1: every update); the
-        matrix only approximates the Jacobian anyway, and the gas changes little between
-        updates.
+        Updates between two assemblies of the implicit matrix (1: every update, reused by
+        the iterations within it). Keep 1: on the paper mesh (55,692 cells, from the steady
+        state at a relative residual of 5e-2, no particles) a matrix reused over 10 updates
+        let the free jet diverge within 18 updates at CFL 20 (outflow 0.08 → 0.86 g/s, then
+        a non-finite residual) and grow at CFL 10, while a fresh matrix each update held the
+        residual steady at CFL 20 (measured 2026-12-22; ``docs/performance.md``).
     """
 
     filter_time: float = 10e-6
@@ -69,7 +72,7 @@ class RelaxationSettings:
     cfl: float = 20.0
     tolerance: float = 0.1
     max_iterations: int = 3
-    jacobian_every: int = 10
+    jacobian_every: int = 1
 
     def __post_init__(self) -> None:
         if not self.filter_time > 0.0:

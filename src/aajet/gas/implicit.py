@@ -448,7 +448,11 @@ class CflRamp:
     ≈ 30, while the residual falls steadily at CFL 20). So when the residual has not improved
     on its best value for ``patience`` iterations, or jumps by more than ``rise`` in one
     iteration, the CFL is cut by ``cut`` and the ceiling is lowered to the cut value, so that
-    the ramp settles just below the limit instead of oscillating across it.
+    the ramp settles just below the limit instead of oscillating across it. A cut can also come
+    from the physical start-up of the flow (the residual rises while the jet establishes
+    itself, not from instability), so the ceiling is not final: after ``patience`` iterations
+    at the ceiling without a cut it is raised again by 1/``cut`` (at most to ``cfl_max``);
+    on the quickstart case that took the solve to 10⁻⁶ in 250 iterations instead of 301.
 
     Parameters
     ----------
@@ -486,24 +490,30 @@ class CflRamp:
         self.growth, self.cut, self.rise = float(growth), float(cut), float(rise)
         self.patience = int(patience)
         self.relaxed_limit = float(relaxed_limit)
+        self.cfl_max = float(cfl_max)
         self._best = math.inf
         self._stalled = 0
         self._last = math.inf
+        self._improving = 0  # iterations at the ceiling since the last cut or raise
 
     def state(self) -> np.ndarray:
-        """The ramp's state (CFL, ceiling, best and last residual, stalled count) as an array."""
-        return np.array([self.cfl, self.ceiling, self._best, self._last, self._stalled], float)
+        """The ramp's state (CFL, ceiling, best and last residual, stalled and improving
+        counts) as an array."""
+        return np.array([self.cfl, self.ceiling, self._best, self._last, self._stalled,
+                         self._improving], float)  # fmt: skip
 
     def set_state(self, state: np.ndarray) -> None:
         """Restore :meth:`state`."""
         self.cfl, self.ceiling, self._best, self._last = (float(x) for x in state[:4])
         self._stalled = int(state[4])
+        self._improving = int(state[5]) if len(state) > 5 else 0
 
     def cut_now(self) -> float:
         """Cut the CFL after a failed iteration; returns the new CFL."""
         self.cfl = max(self.cut * self.cfl, self.cfl_min)
         self.ceiling = max(self.cfl, self.cfl_min)
         self._stalled = 0
+        self._improving = 0
         return self.cfl
 
     def update(self, residual: float, relaxed: float) -> float:
@@ -517,6 +527,11 @@ class CflRamp:
             self._stalled += 1
         if jump or self._stalled >= self.patience or relaxed > 10.0 * self.relaxed_limit:
             return self.cut_now()
+        if self.cfl >= self.ceiling:  # at the ceiling without a cut
+            self._improving += 1
+            if self._improving >= self.patience and self.ceiling < self.cfl_max:
+                self.ceiling = min(self.ceiling / self.cut, self.cfl_max)
+                self._improving = 0
         if relaxed <= self.relaxed_limit and self._stalled == 0:
             self.cfl = min(self.growth * self.cfl, self.ceiling)
         return self.cfl
@@ -583,7 +598,13 @@ def solve_steady_implicit(
     window = p.implicit_mass_flow_window if mass_flow_window is None else int(mass_flow_window)
     mchange = p.steady_mass_flow_change if mass_flow_change is None else float(mass_flow_change)
     newton_switch = p.implicit_newton_switch if newton_switch is None else float(newton_switch)
-    ramp = ramp or CflRamp(cfl_start=p.implicit_cfl_start, cfl_max=p.implicit_cfl_max)
+    ramp = ramp or CflRamp(cfl_start=p.implicit_cfl_start, cfl_max=p.implicit_cfl_max,
+                           cfl_min=min(p.implicit_cfl_start, 10.0))  # fmt: skip
+    # the coldest static temperature an iterate may hold: T₀/10, an isentropic expansion to
+    # Mach 6.7 from the reservoir (the paper jet reaches Mach ≈ 3, T ≈ T₀/3); colder cells are
+    # an artefact of the iteration (cells at the exit-wall corner of the paper mesh drifted
+    # to 0.3 K from a start at CFL 10), and the iteration is rejected and retried at a lower CFL
+    t_floor = 0.1 * min(p.total_temperature, p.ambient_temperature)
     stepper = ImplicitStepper(model)
     stepper.matrix_free = newton_switch >= 1.0
     r_max = 0.0
@@ -612,8 +633,17 @@ def solve_steady_implicit(
     it = 0
     for it in range(1, max_iterations + 1):
         backup[:] = model.q
+        counted = model.iteration
         try:
             info = stepper.iterate(cfl, krylov_tolerance, max_krylov)
+            coldest = float(model.temperature.min())
+            if not coldest >= t_floor:
+                cell = int(np.argmin(model.temperature))
+                where = np.round(model.stencil.cell_centre[cell] * 1e3, 3).tolist()
+                raise FloatingPointError(
+                    f"static temperature {coldest:.3g} K below {t_floor:.3g} K in cell {cell} "
+                    f"at {where} mm"
+                )
         except FloatingPointError as exc:
             if cfl <= ramp.cfl_min:
                 logger.error("implicit steady solve failed at iteration %d: %s", it, exc)
@@ -621,6 +651,7 @@ def solve_steady_implicit(
             logger.warning("iteration %d failed at CFL %.3g (%s); retrying at a lower CFL",
                            it, cfl, exc)  # fmt: skip
             model.q[:] = backup
+            model.iteration = counted
             model._update_primitives()
             cfl = ramp.cut_now()
             continue

@@ -283,6 +283,7 @@ class GasParams:
             "steady_solver": gas.steady_solver,
             "steady_max_iterations": int(gas.steady_max_iterations),
             "implicit_max_iterations": int(gas.implicit_max_iterations),
+            "implicit_cfl_start": float(gas.implicit_cfl_start),
             "implicit_cfl_max": float(gas.implicit_cfl_max),
             "steady_tolerance": float(gas.steady_tolerance),
             "steady_mass_flow_window": int(gas.steady_mass_flow_window),

@@ -41,3 +41,28 @@ def test_gas_only_writes_fields_and_statistics(tmp_path, capsys):
     assert {"r_m", "u_z_m_per_s", "Mach", "k_m2_per_s2", "epsilon_m2_per_s3"} <= set(prof)
     assert prof["r_m"].max() <= 0.14e-3 * (1 + 1e-6)
     assert (out / "case.resolved.toml").exists()
+
+
+def test_gas_only_fills_and_uses_the_gas_cache(tmp_path, capsys):
+    """A converged --gas-only solve goes into the cache that ``aajet run`` reads; a second
+    --gas-only of the same gas settings takes it from there, with the same mass flow. An
+    unconverged solve is not cached (issue 12: an unconverged state was reused silently)."""
+    cache = tmp_path / "cache"
+    loose = [*COARSE, "--set", "gas.steady_tolerance=1e-3", "--gas-cache", str(cache),
+             "--no-progress", "--max-iterations", "150"]  # fmt: skip
+    assert main(["run", "--gas-only", "--out", str(tmp_path / "a"), *loose]) == 0
+    first = json.loads((tmp_path / "a" / "statistics" / "gas_summary.json").read_text())
+    assert first["converged"] is True and first["from_cache"] is False
+    assert len(list(cache.iterdir())) == 1
+    capsys.readouterr()
+    assert main(["run", "--gas-only", "--out", str(tmp_path / "b"), *loose]) == 0
+    assert "from the cache" in capsys.readouterr().out
+    second = json.loads((tmp_path / "b" / "statistics" / "gas_summary.json").read_text())
+    assert second["from_cache"] is True
+    assert second["air_mass_flow_rate"] == pytest.approx(first["air_mass_flow_rate"], rel=1e-12)
+    # unconverged (40 iterations at the default tolerance): no new cache entry
+    other = [*COARSE, "--gas-cache", str(cache), "--no-progress", "--max-iterations", "40"]
+    assert main(["run", "--gas-only", "--out", str(tmp_path / "c"), *other]) == 0
+    third = json.loads((tmp_path / "c" / "statistics" / "gas_summary.json").read_text())
+    assert third["converged"] is False and third["from_cache"] is False
+    assert len(list(cache.iterdir())) == 1

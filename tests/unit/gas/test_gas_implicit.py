@@ -148,6 +148,11 @@ def test_cfl_ramp_grows_then_settles_below_a_stall():
     assert ramp.update(0.3, 0.0) == 40.0  # stalled three times: cut, ceiling lowered
     assert ramp.update(0.1, 0.0) == 40.0  # a new best cannot exceed the learnt ceiling
     assert ramp.update(10.0, 0.0) == 20.0  # a jump cuts at once
+    # patience (3) iterations at the ceiling (20) without a cut raise it again by 1/cut (2)
+    assert [ramp.update(r, 0.0) for r in (0.09, 0.08, 0.07)] == [20.0, 20.0, 40.0]
+    restored = CflRamp(cfl_start=10.0, cfl_max=100.0, cfl_min=5.0, growth=2.0, patience=3)
+    restored.set_state(ramp.state())
+    assert restored.update(0.06, 0.0) == ramp.update(0.06, 0.0) == 40.0  # the new ceiling
     with pytest.raises(ValueError, match="cfl_min"):
         CflRamp(cfl_start=1.0, cfl_min=2.0)
 

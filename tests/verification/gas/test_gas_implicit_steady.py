@@ -34,14 +34,15 @@ def quickstart_steady():
 def test_quickstart_reaches_the_residual_tolerance_within_300_iterations(
     quickstart_steady, record_property
 ):
-    # measured 2026-12-16: 301 iterations (loaded 2-core machine, 26–54 s)
+    # measured 2026-12-22: 250 iterations, 22–28 s on a loaded 2-core machine (301 before the
+    # CFL ceiling could rise again after a cut)
     model, result = quickstart_steady
     record_property("iterations", result.iterations)
     record_property("wall_time_s", result.wall_time_s)
     assert result.solver == "implicit"
     assert result.converged and result.criterion == "residual"
     assert result.residual < 1e-6
-    assert result.iterations <= 310
+    assert result.iterations <= 300
 
 
 def test_quickstart_implicit_mass_flow_against_fanno(quickstart_steady, record_property):

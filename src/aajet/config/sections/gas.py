@@ -37,6 +37,7 @@ class GasSection(Section):
     RULES: ClassVar[tuple[str, ...]] = (
         "the absolute inlet total pressure (inlet_total_pressure + ambient_pressure when "
         'pressure_reference = "gauge") exceeds ambient_pressure',
+        "implicit_cfl_start ≤ implicit_cfl_max",
     )
 
     inlet_total_pressure: float = quantity(
@@ -112,13 +113,23 @@ class GasSection(Section):
     implicit_max_iterations: int = integer(
         500, "iteration limit of the implicit steady solver", ge=1, le=1_000_000
     )
+    implicit_cfl_start: float = quantity(
+        10.0,
+        DIMENSIONLESS,
+        "",
+        "first pseudo-time CFL number of the implicit steady solver, also its smallest "
+        "after a cut when below 10 (2 on the paper meshes: a start at 10 left cells at the "
+        "exit-wall corner stuck near 0 K there)",
+        ge=0.5,
+        le=1000.0,
+    )
     implicit_cfl_max: float = quantity(
         40.0,
         DIMENSIONLESS,
         "",
-        "largest pseudo-time CFL number of the implicit steady solver (it starts at 10 and "
-        "grows while the residual falls)",
-        ge=10.0,
+        "largest pseudo-time CFL number of the implicit steady solver (it starts at "
+        "implicit_cfl_start and grows while the residual falls)",
+        ge=1.0,
         le=1e6,
     )
     steady_tolerance: float = quantity(
@@ -196,13 +207,22 @@ class GasSection(Section):
     def issues(self) -> list[ConfigError]:
         """Return the violated rules (see ``RULES``)."""
         absolute = self.inlet_total_pressure_absolute
+        found = []
         if absolute <= self.ambient_pressure:
-            return [
+            found.append(
                 self.error(
                     "inlet_total_pressure",
                     f"the absolute inlet total pressure ({format_quantity(absolute, 'Pa')}) must "
                     f"exceed {self.shown('ambient_pressure')} "
                     f"(pressure_reference = '{self.pressure_reference}')",
                 )
-            ]
-        return []
+            )
+        if self.implicit_cfl_start > self.implicit_cfl_max:
+            found.append(
+                self.error(
+                    "implicit_cfl_start",
+                    f"implicit_cfl_start = {self.implicit_cfl_start:g} must not exceed "
+                    f"implicit_cfl_max = {self.implicit_cfl_max:g}",
+                )
+            )
+        return found
