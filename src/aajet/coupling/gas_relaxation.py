@@ -29,6 +29,13 @@ S̄, is below ``coupling.gas_tolerance`` × the RMS of S̄ (at most
 ``coupling.gas_max_iterations``): the gas lags the filtered source by that tolerance, the
 filtered source lags the particles by τ_f, and both are stated numbers. The achieved ratio of
 every update is recorded (:attr:`GasRelaxation.last_ratio`, mean and maximum).
+
+The CFL of the updates is controlled (:class:`UpdateCfl`): the defect-correction iteration has
+a stability limit of its own (a lateral mode of the free jet), and on the paper mesh at CFL 20
+that mode grew slowly through 270 updates and then diverged (from 550 µs of flow, the density
+residual ×1.35 per update, the outflow oscillating between −0.2 and 0.25 g/s). The first
+density residual of every update is compared with the smallest of the last updates'; a rise
+by more than ``rise`` cuts the CFL by half, and the CFL comes back after a quiet spell.
 """
 
 from __future__ import annotations
@@ -87,6 +94,87 @@ class RelaxationSettings:
             )
 
 
+class UpdateCfl:
+    """The CFL number of the quasi-steady gas updates: cut when the residual grows, recovered
+    after a quiet spell.
+
+    The residual of a quasi-steady gas does not converge (the source changes), so the steady
+    solver's rules (a new best residual, a stall) do not apply; what marks the unstable mode
+    is growth against the recent level. After every update's first iteration, its density
+    residual r is compared with the smallest of the last ``window`` updates'; if
+    r > ``rise`` × that, the CFL is cut by ``cut`` (not below ``cfl_min``), the ceiling set to
+    the cut value, and the level forgotten (a further cut needs growth from the new level,
+    at least ``window`` // 2 updates later). After ``recover`` updates without a cut the ceiling
+    is raised by 1/``cut`` (at most ``cfl_max``); the CFL grows by ``growth`` per update up to
+    the ceiling.
+
+    Parameters
+    ----------
+    cfl_max : float
+        The configured CFL (``coupling.gas_cfl``) [-].
+    cfl_min, rise, cut, growth : float
+        Smallest CFL, residual rise that cuts, cut and growth factors [-].
+    window, recover : int
+        Updates of the reference level; quiet updates before the ceiling rises.
+    """
+
+    def __init__(
+        self,
+        cfl_max: float,
+        cfl_min: float = 1.0,
+        rise: float = 2.0,
+        cut: float = 0.5,
+        growth: float = 1.1,
+        window: int = 10,
+        recover: int = 50,
+    ) -> None:
+        self.cfl_max, self.cfl_min = float(cfl_max), min(float(cfl_min), float(cfl_max))
+        self.rise, self.cut, self.growth = float(rise), float(cut), float(growth)
+        self.window, self.recover = int(window), int(recover)
+        self.cfl = self.ceiling = self.lowest = self.cfl_max
+        self.cuts = 0
+        self._recent: list[float] = []
+        self._since_cut = self.recover  # updates since the last cut (or ceiling raise)
+
+    def update(self, residual: float) -> float:
+        """Record the first density residual of an update; returns the CFL of the next."""
+        reference = min(self._recent) if self._recent else math.inf
+        self._since_cut += 1
+        grew = not math.isfinite(residual) or residual > self.rise * reference
+        if grew and self._since_cut > self.window // 2 and self.cfl > self.cfl_min:
+            self.cfl = max(self.cut * self.cfl, self.cfl_min)
+            self.ceiling = self.cfl
+            self.lowest = min(self.lowest, self.cfl)
+            self.cuts += 1
+            self._since_cut = 0
+            self._recent = []
+            logger.warning(
+                "quasi-steady gas: density residual rose %.3g-fold over the recent updates; "
+                "CFL cut to %.3g", residual / reference if reference > 0 else math.inf, self.cfl,
+            )  # fmt: skip
+        else:
+            if self._since_cut >= self.recover and self.ceiling < self.cfl_max:
+                self.ceiling = min(self.ceiling / self.cut, self.cfl_max)
+                self._since_cut = 0
+            self.cfl = min(self.growth * self.cfl, self.ceiling)
+        if math.isfinite(residual):
+            self._recent = (self._recent + [float(residual)])[-self.window :]
+        return self.cfl
+
+    def state(self) -> np.ndarray:
+        """CFL, ceiling, lowest CFL, cuts, updates since the last cut, then the recent
+        residuals, as one array."""
+        head = [self.cfl, self.ceiling, self.lowest, self.cuts, self._since_cut]
+        return np.array(head + self._recent, dtype=np.float64)
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore :meth:`state`."""
+        state = np.asarray(state, dtype=np.float64)
+        self.cfl, self.ceiling, self.lowest = (float(x) for x in state[:3])
+        self.cuts, self._since_cut = int(state[3]), int(state[4])
+        self._recent = [float(x) for x in state[5:]]
+
+
 class GasRelaxation:
     """Source filter and implicit gas relaxation of the quasi-steady coupled gas.
 
@@ -119,6 +207,8 @@ class GasRelaxation:
         self.ratio_max = 0.0
         self._stepper = ImplicitStepper(gas)
         self._volume = np.asarray(gas.stencil.volume)
+        #: the CFL of the updates (:class:`UpdateCfl`)
+        self.cfl_control = UpdateCfl(settings.cfl)
 
     # ------------------------------------------------------------ filter
     def add(
@@ -174,9 +264,13 @@ class GasRelaxation:
         target = math.sqrt(float(np.mean(np.sum(self.momentum_source**2, axis=1))))
         done = 0
         ratio = math.nan
+        cfl = self.cfl_control.cfl
+        changed = self._stepper.assembly.get("cfl") != cfl
         for done in range(1, st.max_iterations + 1):
-            fresh = done == 1 and self.updates % st.jacobian_every == 0
-            info = self._stepper.iterate(st.cfl, reuse=not fresh)
+            fresh = done == 1 and (changed or self.updates % st.jacobian_every == 0)
+            info = self._stepper.iterate(cfl, reuse=not fresh)
+            if done == 1:  # the CFL of the next update
+                self.cfl_control.update(info.density_residual)
             # RMS of the momentum residual of the state just iterated from, against RMS S̄
             mom = math.sqrt(sum(r * r for r in info.residuals[1:4]))
             ratio = mom / target if target > 0.0 else math.inf
@@ -215,6 +309,7 @@ class GasRelaxation:
             "ratio_sum": self.ratio_sum,
             "ratio_max": self.ratio_max,
             "assembly": dict(self._stepper.assembly),
+            "cfl_control": self.cfl_control.state(),
         }
 
     def load_state_dict(self, data: dict) -> None:
@@ -231,3 +326,5 @@ class GasRelaxation:
         self.ratio_max = float(data["ratio_max"])
         if data.get("assembly"):
             self._stepper.restore_assembly(data["assembly"])
+        if "cfl_control" in data:  # (checkpoints before the CFL control: its start)
+            self.cfl_control.set_state(data["cfl_control"])

@@ -138,6 +138,10 @@ def write_results(
             "residual_ratio_mean": relaxation.ratio_mean,
             "residual_ratio_max": relaxation.ratio_max,
             "residual_ratio_tolerance": relaxation.settings.tolerance,
+            "cfl": relaxation.settings.cfl,
+            "cfl_cuts": relaxation.cfl_control.cuts,
+            "cfl_lowest": relaxation.cfl_control.lowest,
+            "cfl_final": relaxation.cfl_control.cfl,
         }
     # the headline numbers also at the top level
     for key in ("simulated_time_s", "wall_time_s", "particles_injected", "particles_in_domain",
