@@ -17,9 +17,12 @@ One invocation:
    CFL step) from the same steady state;
 5. times the case's default coupled mode (``zhu2021_baseline``: quasi-steady gas relaxed every
    2 µs, 0.04 g/s of particles, 100 ns coupling steps of ten 10 ns DEM steps) over a window of
-   ``--coupled-window`` simulated time, after ``--coupled-warmup`` of coupled flow from the
-   steady gas during which the injector fills the nozzle (the particle count at the start and
-   end of the window is reported).
+   ``--coupled-window`` simulated time (default 20 µs: ten gas updates, one assembly of the
+   gas matrix), after ``--coupled-warmup`` (default 150 µs, about one particle transit time)
+   of coupled flow from the steady gas in which the injector fills the nozzle. By default the
+   warm-up does not relax the gas (``--coupled-warmup-gas frozen``: the particles move in the
+   steady gas and their filtered sources reach it at the window's first update), which makes
+   it cheap; the particles in the domain and those that left are reported.
 
 Each cost is wall-clock seconds per simulated microsecond on ``--cores`` cores (OpenFOAM:
 serial or MPI ranks; aajet: Numba threads); CPU seconds are reported beside them because the
@@ -32,7 +35,7 @@ Usage::
 
     python benchmarks/vs_openfoam.py [CASE] [--set KEY=VALUE ...] [--json]
         [--openfoam-dt 2e-8 2e-9] [--openfoam-steps 40] [--aajet-steps 20]
-        [--coupled-warmup 50e-6] [--coupled-window 20e-6] [--steady-iterations N]
+        [--coupled-warmup 150e-6] [--coupled-window 20e-6] [--steady-iterations N]
 
 Without OpenFOAM (no ``rhoPimpleFoam`` on PATH) it prints why and, with ``--json``, one JSON
 line ``{"skipped": true, "reason": ...}``, and exits 0. With ``--json`` the last output line
@@ -261,25 +264,86 @@ def time_aajet_gas(gas: Any, state: dict[str, Any], steps: int, warmup: int = 2)
     return out
 
 
-def time_aajet_coupled(case: Any, mesh: Any, gas: Any, warmup: float,
-                       window: float) -> dict[str, Any]:  # fmt: skip
-    """Time ``window`` [s] of the case's coupled run after ``warmup`` [s] from the steady gas."""
+class _Timed:
+    """Wraps a bound method and adds up its wall time [s]."""
+
+    def __init__(self, method: Any) -> None:
+        self.method = method
+        self.elapsed = 0.0
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return self.method(*args, **kwargs)
+        finally:
+            self.elapsed += time.perf_counter() - t0
+
+
+def time_aajet_coupled(case: Any, mesh: Any, gas: Any, warmup: float, window: float,
+                       frozen_warmup: bool = True) -> dict[str, Any]:  # fmt: skip
+    """Time ``window`` [s] of the case's coupled run after ``warmup`` [s] from the steady gas.
+
+    Parameters
+    ----------
+    case, mesh, gas
+        The case, its mesh and its gas at the steady state (changed by the run).
+    warmup : float
+        Coupled flow before the window [s], in which the injector fills the nozzle.
+    window : float
+        Timed simulated time [s]; with the quasi-steady gas best a whole number of
+        ``gas_update_interval`` × ``jacobian_every`` (one matrix assembly per cycle).
+    frozen_warmup : bool
+        With the quasi-steady gas: no gas relaxation during the warm-up (the particles move
+        in the steady gas, their sources go into the filter and reach the gas at the first
+        update of the window), which makes a warm-up of one particle transit time cheap.
+
+    Returns
+    -------
+    dict
+        ``s_per_simulated_us`` (wall) and ``cpu_s_per_simulated_us`` over the window, the
+        coupled and DEM steps, the gas updates and iterations in the window, the particles
+        in the domain at its start and end and those that left during the warm-up and the
+        window, and the window's wall time split into the gas work (quasi-steady relaxation
+        or gas steps), the DEM and the rest (the coupling).
+    """
     from aajet.coupling import CoupledModel
 
     model = CoupledModel.from_case(case, mesh, gas)
+    relax = model.relaxation
+    frozen = frozen_warmup and relax is not None
+    if relax is not None:
+        cycle = relax.settings.update_interval * relax.settings.jacobian_every
+        cycles = window / cycle
+        if abs(cycles - round(cycles)) > 1e-6 or round(cycles) < 1:
+            logger.warning(
+                "coupled window %.3g s is not a whole number of gas-matrix cycles (%.3g s: "
+                "one assembly per %d updates); the matrix cost is over- or under-represented",
+                window, cycle, relax.settings.jacobian_every,
+            )  # fmt: skip
+    if frozen:
+        relax.due = lambda _time: False  # instance attribute: shadows the method
     t0 = time.perf_counter()
     model.advance(warmup)
     warm_wall = time.perf_counter() - t0
+    if frozen:
+        del relax.due
     n_start = int(model.particles.n)
-    relax = model.relaxation
+    left_warmup = int(model.particles.n_removed)
     updates0 = relax.updates if relax is not None else 0
     iterations0 = relax.iterations if relax is not None else 0
+    gas_timer = _Timed(relax.update_gas if relax is not None else model.gas.step)
+    dem_timer = _Timed(model.particles.advance)
+    if relax is not None:
+        relax.update_gas = gas_timer
+    else:
+        model.gas.step = gas_timer
+    model.particles.advance = dem_timer
     sim0 = model.time
     t0, c0 = time.perf_counter(), time.process_time()
     steps = model.advance(window)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     simulated = model.time - sim0
-    updates = (relax.updates - updates0) if relax is not None else 0
+    updates = (relax.updates - updates0) if relax is not None else steps * model.gas_substeps
     out = {
         "warmup_s": warmup, "window_s": simulated, "warmup_wall_s": warm_wall,
         "coupled_steps": steps, "delta_t_s": simulated / max(steps, 1),
@@ -288,15 +352,22 @@ def time_aajet_coupled(case: Any, mesh: Any, gas: Any, warmup: float,
         "gas_update_interval_s": float(case.coupling.gas_update_interval),
         "gas_updates": updates,
         "gas_iterations_per_update": ((relax.iterations - iterations0) / updates
-                                      if updates else math.nan),
+                                      if relax is not None and updates else 1.0),
+        "warmup_gas": "frozen" if frozen else "coupled",
         "particles_start": n_start, "particles_end": int(model.particles.n),
+        "particles_left_in_warmup": left_warmup,
+        "particles_left_in_window": int(model.particles.n_removed) - left_warmup,
         "mass_flow_rate": float(case.particles.mass_flow_rate),
         "s_per_simulated_us": wall / (simulated * 1e6),
         "cpu_s_per_simulated_us": cpu / (simulated * 1e6),
+        "gas_share": gas_timer.elapsed / wall, "dem_share": dem_timer.elapsed / wall,
+        "coupling_share": 1.0 - (gas_timer.elapsed + dem_timer.elapsed) / wall,
     }  # fmt: skip
     logger.info("aajet coupled (%s): %d steps of %.3g s, %d → %d particles, %.3f s per "
-                "simulated µs", out["gas_stepping"], steps, out["delta_t_s"], n_start,
-                out["particles_end"], out["s_per_simulated_us"])  # fmt: skip
+                "simulated µs (gas %.0f %%, DEM %.0f %%, coupling %.0f %%)",
+                out["gas_stepping"], steps, out["delta_t_s"], n_start, out["particles_end"],
+                out["s_per_simulated_us"], 100 * out["gas_share"], 100 * out["dem_share"],
+                100 * out["coupling_share"])  # fmt: skip
     return out
 
 
@@ -360,8 +431,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument(
         "--coupled-warmup",
         type=float,
-        default=50e-6,
-        help="coupled flow before the timed window [s]",
+        default=150e-6,
+        help="coupled flow before the timed window [s] (about one particle transit time)",
+    )
+    ap.add_argument(
+        "--coupled-warmup-gas",
+        choices=("frozen", "coupled"),
+        default="frozen",
+        help="quasi-steady gas during the warm-up: not relaxed (cheap) or as in a run",
     )
     ap.add_argument("--coupled-window", type=float, default=20e-6, help="timed coupled window [s]")
     ap.add_argument("--skip-coupled", action="store_true", help="no coupled measurement")
@@ -448,7 +525,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     coupled = None
     if not args.skip_coupled:
         gas.set_state(steady)
-        coupled = time_aajet_coupled(case, mesh, gas, args.coupled_warmup, args.coupled_window)
+        coupled = time_aajet_coupled(case, mesh, gas, args.coupled_warmup, args.coupled_window,
+                                     args.coupled_warmup_gas == "frozen")  # fmt: skip
         result.update(aajet_coupled_s_per_simulated_us=coupled["s_per_simulated_us"],
                       aajet_coupled_cpu_s_per_simulated_us=coupled["cpu_s_per_simulated_us"],
                       aajet_coupled_delta_t_s=coupled["delta_t_s"],
