@@ -56,6 +56,7 @@ import platform
 import subprocess
 import sys
 import time
+import types
 from pathlib import Path
 from typing import Any
 
@@ -66,7 +67,7 @@ logger = logging.getLogger("vs_openfoam")
 HERE = Path(__file__).resolve().parent
 
 
-def _foam_case_module():
+def _foam_case_module() -> types.ModuleType:
     """``benchmarks/openfoam/foam_case.py`` (not a package: loaded from its path)."""
     spec = importlib.util.spec_from_file_location("foam_case", HERE / "openfoam" / "foam_case.py")
     module = importlib.util.module_from_spec(spec)
@@ -473,7 +474,12 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     from aajet.gas import GasModel
     from aajet.mesh import build_mesh
 
-    numba.set_num_threads(min(args.cores, numba.config.NUMBA_NUM_THREADS))
+    if args.cores > numba.config.NUMBA_NUM_THREADS:
+        raise SystemExit(
+            f"vs_openfoam: --cores {args.cores} but NUMBA_NUM_THREADS = "
+            f"{numba.config.NUMBA_NUM_THREADS}: aajet would run on fewer cores"
+        )
+    numba.set_num_threads(args.cores)
     result["numba_threads"] = numba.get_num_threads()
     case = load_case(args.case, args.set)
     workdir = args.workdir
@@ -484,6 +490,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     result["cells"] = int(stats["cells"])
     logger.info("polyMesh: %d cells (%.1f s)", stats["cells"], time.perf_counter() - t0)
     mesh = build_mesh(case.mesh)
+    if mesh.n_cells != result["cells"]:
+        raise RuntimeError(f"aajet mesh wrote {result['cells']} cells, the case's mesh has "
+                           f"{mesh.n_cells}")  # fmt: skip
     cache = args.gas_cache or Path(case.output_directory).parent / ".gas_cache"
     gas, gas_info = steady_gas_state(case, mesh, cache, workdir, args.steady_iterations)
     result["gas_state"] = gas_info
