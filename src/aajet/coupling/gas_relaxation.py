@@ -35,7 +35,9 @@ a stability limit of its own (a lateral mode of the free jet), and on the paper 
 that mode grew slowly through 270 updates and then diverged (from 550 µs of flow, the density
 residual ×1.35 per update, the outflow oscillating between −0.2 and 0.25 g/s). The first
 density residual of every update is compared with the smallest of the last updates'; a rise
-by more than ``rise`` cuts the CFL by half, and the CFL comes back after a quiet spell.
+by more than ``rise`` cuts the CFL by half and puts the gas back to its state after the last
+update at the recent level (cutting alone, down to CFL 1.25, left the grown mode in place:
+the residual stayed 40 times its earlier level), and the CFL comes back after a quiet spell.
 """
 
 from __future__ import annotations
@@ -133,6 +135,10 @@ class UpdateCfl:
         self.window, self.recover = int(window), int(recover)
         self.cfl = self.ceiling = self.lowest = self.cfl_max
         self.cuts = 0
+        #: the last :meth:`update` cut the CFL
+        self.last_cut = False
+        #: the last :meth:`update` saw a residual at the recent level (≤ 1.2 × the smallest)
+        self.last_healthy = True
         self._recent: list[float] = []
         self._since_cut = self.recover  # updates since the last cut (or ceiling raise)
 
@@ -141,7 +147,9 @@ class UpdateCfl:
         reference = min(self._recent) if self._recent else math.inf
         self._since_cut += 1
         grew = not math.isfinite(residual) or residual > self.rise * reference
-        if grew and self._since_cut > self.window // 2 and self.cfl > self.cfl_min:
+        self.last_healthy = math.isfinite(residual) and residual <= 1.2 * reference
+        self.last_cut = grew and self._since_cut > self.window // 2 and self.cfl > self.cfl_min
+        if self.last_cut:
             self.cfl = max(self.cut * self.cfl, self.cfl_min)
             self.ceiling = self.cfl
             self.lowest = min(self.lowest, self.cfl)
@@ -209,6 +217,9 @@ class GasRelaxation:
         self._volume = np.asarray(gas.stencil.volume)
         #: the CFL of the updates (:class:`UpdateCfl`)
         self.cfl_control = UpdateCfl(settings.cfl)
+        #: the gas state after the last update whose residual was at the recent level: a cut
+        #: goes back to it (the unstable mode has grown in the updates since)
+        self.good_state = np.asarray(gas.q).copy()
 
     # ------------------------------------------------------------ filter
     def add(
@@ -271,11 +282,18 @@ class GasRelaxation:
             info = self._stepper.iterate(cfl, reuse=not fresh)
             if done == 1:  # the CFL of the next update
                 self.cfl_control.update(info.density_residual)
+                if self.cfl_control.last_cut:  # back to the last healthy state
+                    gas.q[:] = self.good_state
+                    gas._update_primitives()
+                    self._stepper.assembly = {}
+                    break
             # RMS of the momentum residual of the state just iterated from, against RMS S̄
             mom = math.sqrt(sum(r * r for r in info.residuals[1:4]))
             ratio = mom / target if target > 0.0 else math.inf
             if ratio <= st.tolerance:
                 break
+        if self.cfl_control.last_healthy and not self.cfl_control.last_cut:
+            self.good_state[:] = gas.q
         self.last_update = time
         self.updates += 1
         self.iterations += done
@@ -310,6 +328,7 @@ class GasRelaxation:
             "ratio_max": self.ratio_max,
             "assembly": dict(self._stepper.assembly),
             "cfl_control": self.cfl_control.state(),
+            "good_state": self.good_state.copy(),
         }
 
     def load_state_dict(self, data: dict) -> None:
@@ -328,3 +347,6 @@ class GasRelaxation:
             self._stepper.restore_assembly(data["assembly"])
         if "cfl_control" in data:  # (checkpoints before the CFL control: its start)
             self.cfl_control.set_state(data["cfl_control"])
+            self.good_state[...] = np.asarray(data["good_state"], dtype=np.float64)
+        else:
+            self.good_state[...] = self.gas.q
