@@ -33,6 +33,21 @@ def test_docs_and_case_files_cite_only_shipped_files(path):
         assert (ROOT / ref).is_file(), f"{path.name} cites {ref}, which does not exist"
 
 
+@pytest.mark.parametrize("path", SRC, ids=lambda p: str(p.relative_to(ROOT / "src")))
+def test_docstrings_cite_only_shipped_files(path):
+    """The package's own docstrings and messages cite docs/physics.md, never the unshipped
+    specification, the design notes or the project's issue tracker."""
+    text = path.read_text(encoding="utf-8")
+    for name in UNSHIPPED:
+        assert name not in text, f"{path.name} cites {name}, which the package does not ship"
+    assert not re.search(r"\bissue \d", text), f"{path.name} cites an issue of the tracker"
+
+
+@pytest.mark.parametrize("path", DOCS + CASES, ids=lambda p: p.name)
+def test_docs_and_case_files_cite_no_tracker_issue(path):
+    assert not re.search(r"\bissue \d", path.read_text(encoding="utf-8")), path.name
+
+
 def test_the_source_distribution_ships_docs_and_examples():
     manifest = (ROOT / "MANIFEST.in").read_text()
     assert "graft docs" in manifest and "graft examples" in manifest
@@ -51,7 +66,9 @@ def test_every_cited_section_of_physics_md_exists():
     physics = (ROOT / "docs" / "physics.md").read_text(encoding="utf-8")
     for path in SRC + DOCS + CASES:
         text = path.read_text(encoding="utf-8")
-        for match in re.finditer(r"physics\.md`{0,2},? §(\d+(?:\.\d+)?)( R\d)?", text):
+        for match in re.finditer(
+            r"physics\.md`{0,2},? (?:§|section )(\d+(?:\.\d+)?),?( R\d)?", text
+        ):
             number, ruling = match.group(1), match.group(2)
             assert number in sections, f"{path.name}: physics.md §{number} does not exist"
             if ruling:

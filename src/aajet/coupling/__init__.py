@@ -1,4 +1,4 @@
-"""aajet.coupling: semi-resolved (and unresolved) gas–particle coupling (see DESIGN.md, Layers).
+"""aajet.coupling: semi-resolved (and unresolved) gas–particle coupling (docs/physics.md §2).
 
 Entry point: :class:`CoupledModel` with its :class:`CouplingParams`. The steps it chains are
 public too: particle location (:func:`locate_particles`), kernel neighbourhoods with the wall

@@ -1,7 +1,7 @@
 """Particle → cell transfer of momentum and drag work with the interpolation weights.
 
 With the same normalised weights w_ij that interpolate the gas to the particles
-(spec/physics.md §2.6, Zhu et al. 2021 Eq. 8)::
+(docs/physics.md §2.6, Zhu et al. 2021 Eq. 8)::
 
     F_p,j = Σ_i w_ij F_i / ΔV_j          [N/m³]   momentum source (gas gets −F_p,j)
     q_j   = Σ_i w_ij (F_i · u_p,i) / ΔV_j [W/m³]  drag work (gas total energy gets −q_j)

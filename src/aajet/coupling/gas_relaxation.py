@@ -19,8 +19,9 @@ step Δt::
 so that Σ G + B = Σ S Δt to round-off at every step: nothing the particles give is lost or
 created, and B, the impulse still in transit, decays as e^{−t/τ_f}. For a constant S,
 S̄ → S with the time constant τ_f; in continuous form dS̄/dt = (S − S̄)/τ_f
-(physics.md §10, R4 (b)). The gas volume fraction ε and the particles' solid volume flux
-(1 − ε) u_p are filtered alike (exponential averages with the same τ_f).
+(the quasi-steady kind of docs/physics.md §10 R4). The gas volume fraction ε and the
+particles' solid volume flux (1 − ε) u_p are filtered alike (exponential averages with the
+same τ_f).
 
 Every ``coupling.gas_update_interval`` of simulated time the gas receives S̄, ε̄ and s̄ and is
 relaxed by implicit pseudo-time iterations (:class:`aajet.gas.implicit.ImplicitStepper`, at

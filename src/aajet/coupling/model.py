@@ -1,6 +1,6 @@
 """``CoupledModel``: the gas–particle time loop of semi-resolved (or unresolved) CFD-DEM.
 
-One coupled step of length Δt = n_sub Δt_DEM (the CFDEM cut, spec/physics.md §2.1)::
+One coupled step of length Δt = n_sub Δt_DEM (the CFDEM cut, docs/physics.md §2.1)::
 
     locate x_p (walk from the previous host)            aajet.coupling.locate
     N_i: cells within H = κd, wall-extended (semi-resolved) or the host cell (unresolved)

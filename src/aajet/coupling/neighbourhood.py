@@ -1,6 +1,6 @@
 """Kernel neighbourhood N_i of each particle, with the wall extension of the support radius.
 
-Support radius and target volume (spec/physics.md §2.1, §2.4; Zhu et al. 2021 §3.1)::
+Support radius and target volume (docs/physics.md §2.1, §2.4; Zhu et al. 2021 §3.1)::
 
     H_0 = κ d,      V_t = 4π H_0³ / 3,      V(H) = Σ_{j ∈ N(H)} ΔV_j
 
@@ -76,7 +76,7 @@ class Neighbourhood:
 
 
 def support_radius(diameter: np.ndarray | float, kappa: float = 3.0) -> np.ndarray:
-    """Unextended support radius H_0 = κ d [m] (spec/physics.md §2.2: radius κd = 81 µm)."""
+    """Unextended support radius H_0 = κ d [m] (docs/physics.md §2.2: radius κd = 81 µm)."""
     return kappa * np.asarray(diameter, dtype=np.float64)
 
 

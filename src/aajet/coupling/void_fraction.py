@@ -1,6 +1,6 @@
 """Gas void fraction: per cell (conservative, kernel-spread) and per particle (Eq. 17).
 
-Per cell, with the normalised weights w_ij (spec/physics.md §2.6)::
+Per cell, with the normalised weights w_ij (docs/physics.md §2.6)::
 
     V_s,j = Σ_i w_ij V_p,i,        ε_j = max(1 − V_s,j / ΔV_j, ε_min)
 
@@ -25,7 +25,7 @@ import numpy as np
 
 from aajet.coupling.deposit import scatter
 
-#: Default lower clip of the gas void fraction (spec/physics.md §2.6, ASSUMED).
+#: Default lower clip of the gas void fraction (docs/physics.md §2.6, ASSUMED).
 MIN_VOID_FRACTION = 0.4
 
 

@@ -1,6 +1,6 @@
 """Shepard-normalised kernel weights w_ij of each particle's neighbourhood, in CSR layout.
 
-For particle i with support radius H_i and neighbourhood N_i (spec/physics.md §2.1, §2.6;
+For particle i with support radius H_i and neighbourhood N_i (docs/physics.md §2.1, §2.6;
 Zhu et al. 2021 Eq. 14)::
 
     w_ij = W(|x_p,i − r_j|; H_i) ΔV_j / Σ_{k ∈ N_i} W(|x_p,i − r_k|; H_i) ΔV_k,   Σ_j w_ij = 1

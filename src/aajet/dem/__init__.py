@@ -1,4 +1,4 @@
-"""aajet.dem: discrete-element particle solver (see DESIGN.md, Layers).
+"""aajet.dem: discrete-element particle solver (docs/physics.md §1.1–1.2).
 
 Spheres with Hertz–Mindlin or linear spring–dashpot contacts, CDT or EPSD2 rolling friction,
 triangulated walls, Verlet neighbour lists, velocity Verlet with Guo's effective mass (paper

@@ -1,7 +1,7 @@
 """Pairwise contact properties of materials, as one array the force kernels read.
 
 Effective moduli as in LIGGGHTS ``src/global_properties.cpp`` (``createYeff``, ``createGeff``,
-``createBetaEff``; ``spec/physics.md`` §1.2)::
+``createBetaEff``; ``docs/physics.md`` §1.2)::
 
     Y* = 1 / [ (1-ν_i²)/Y_i + (1-ν_j²)/Y_j ]
     G* = 1 / [ 2(2-ν_i)(1+ν_i)/Y_i + 2(2-ν_j)(1+ν_j)/Y_j ]

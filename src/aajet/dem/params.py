@@ -71,7 +71,7 @@ class InteractionParams:
 class ParticleParams:
     """Settings of the particle phase (the ``[particles]`` section), SI units.
 
-    Defaults are the baseline case of ``spec/physics.md`` §3: 27 µm alumina, Young's modulus
+    Defaults are the baseline case of ``docs/physics.md`` §3.1: 27 µm alumina, Young's modulus
     softened to 1 GPa (ASSUMED, gives a Hertz contact time of 3–6×10⁻⁷ s), tungsten-carbide
     walls softened by the same factor, e = 0.5, μ_s = 0.5, μ_r = 0.01.
 

@@ -1,4 +1,4 @@
-"""Compressible gas solver (issue 3): volume-averaged Navier–Stokes with k–ε on the mesh.
+"""Compressible gas solver: volume-averaged Navier–Stokes with k–ε (docs/physics.md §1.4).
 
 Public API
 ----------

@@ -1,7 +1,7 @@
 """Di Felice (1994) drag with the Dallavalle single-sphere drag coefficient.
 
 Zhu et al. 2021 Eqs. 11–13, as implemented in CFDEMcoupling ``DiFeliceDrag.C``
-(spec/physics.md §1.3)::
+(docs/physics.md §1.3)::
 
     Re_p = ε ρ_g d |U_r| / μ
     C_d  = (0.63 + 4.8 / √Re_p)²                      (Dallavalle; all Re_p by default)

@@ -1,6 +1,6 @@
 """Smoothing kernels of the semi-resolved coupling, registered by name.
 
-Config value = registry key = module name: ``double_cosine`` (default, spec/physics.md §2.2),
+Config value = registry key = module name: ``double_cosine`` (default, docs/physics.md §2.2),
 ``gaussian`` (§2.3) and ``host_cell`` (unresolved CFD-DEM). Numba kernels cannot take Python
 callables cheaply, so a name maps to an integer id that :func:`kernel_value` and its
 derivatives dispatch on inside njit code. ``host_cell`` has no radial profile; its stencil

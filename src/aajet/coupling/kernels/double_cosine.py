@@ -1,6 +1,6 @@
-"""Double cosine smoothing kernel (Yang, Peng & Liu 2014), in the corrected form of the spec.
+"""Double cosine smoothing kernel (Yang, Peng & Liu 2014), in corrected form.
 
-With H the support radius and s = r/H ∈ [0, 1] (spec/physics.md §2.2)::
+With H the support radius and s = r/H ∈ [0, 1] (docs/physics.md §2.2)::
 
     W(r; H) = α_D [4 cos(π s) + cos(2π s) + 3],   s ≤ 1;   W = 0 for s > 1
     α_1D = 1/(6H),   α_2D = π/[(3π² − 16) H²],   α_3D = π/[(4π² − 30) H³]
@@ -9,7 +9,7 @@ Source: X. F. Yang, S. L. Peng, M. B. Liu, "A new kernel function for SPH with a
 free surface flows", Appl. Math. Model. 38 (2014) 3822–3833. The paper we follow (Zhu et al.
 2021, Eq. 15) prints α = π/[(4π² − 30)(κd)²] and the argument (π/κ)|r − r_j|/(κd); both are
 typos (the first mixes the 3-D numerator with a 2-D power, the second makes W vanish at κ²d
-instead of κd). spec/physics.md §2.2 gives the corrected constants used here, which make
+instead of κd). docs/physics.md §2.2 gives the corrected constants used here, which make
 ∫W dV = 1 exactly and W, W′, W″ vanish at r = H.
 """
 

@@ -1,7 +1,7 @@
 """Truncated Gaussian smoothing kernel, the kernel of the earlier semi-resolved method.
 
 With H the support radius, κ the support factor and h = H/κ (h = d for the paper's κ = 3 and
-no wall extension), spec/physics.md §2.3 (ASSUMED form, after the SPH Gaussian of Liu & Liu)::
+no wall extension), docs/physics.md §2.3 (ASSUMED form, after the SPH Gaussian of Liu & Liu)::
 
     W(r; H) = exp(−(r/h)²) / (π^{D/2} h^D),   r ≤ H;   W = 0 for r > H
     D = 1: 1/(√π h),   D = 2: 1/(π h²),   D = 3: 1/(π^{3/2} h³)

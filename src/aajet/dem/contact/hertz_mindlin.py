@@ -1,6 +1,6 @@
 """Hertz–Mindlin (no-slip) contact, as LIGGGHTS ``src/normal_model_hertz.h``.
 
-Formulas (``spec/physics.md`` §1.2)::
+Formulas (``docs/physics.md`` §1.2)::
 
     S_n = 2 Y* sqrt(R* δ_n),   S_t = 8 G* sqrt(R* δ_n)
     k_n = (4/3) Y* sqrt(R* δ_n),  k_t = S_t
