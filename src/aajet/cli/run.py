@@ -233,16 +233,13 @@ def run_gas_only(
 
 
 def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
-    state = "NOT converged"
-    if s["converged"]:
-        state = f"converged ({s.get('convergence_criterion') or 'residual'} test)"
+    from aajet.study.progress import convergence_text
+
+    state = convergence_text(s, None if s.get("from_cache") else s["wall_time_s"])
     if s.get("from_cache"):
-        state += f", from the cache {s.get('cache_key', '')}"
-    print(
-        f"gas steady state {state} after {s['iterations']} iterations "
-        f"(residual {s['residual']:.2e}, imbalance {s['mass_flow_imbalance']:.2e}), "
-        f"{s['cells']:,} cells, {s['wall_time_s']:.1f} s"
-    )
+        state += f" (reused from the cache {s.get('cache_key', '')})"
+    print(f"gas steady state {state}; mass imbalance {s['mass_flow_imbalance']:.2e}, "
+          f"{s['cells']:,} cells")  # fmt: skip
     print(
         f"  air mass flow {s['air_mass_flow_rate'] * 1e3:.4f} g/s; exit Mach "
         f"{s['nozzle_exit_mach_mean']:.3f} (area mean), {s['nozzle_exit_mach_mass_mean']:.3f} "

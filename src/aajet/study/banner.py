@@ -16,6 +16,7 @@ from aajet import __version__
 from aajet.config import Case
 from aajet.io.run_folder import GAS_CHECKPOINT_FOLDER
 from aajet.study.kernels import COMPILE_TIME_ESTIMATE_S, kernels_compiled
+from aajet.study.progress import convergence_text
 
 
 @dataclass(frozen=True)
@@ -125,13 +126,6 @@ def gas_line(info: Mapping[str, Any]) -> str:
         return (f"  gas steady state reused from the cache ({int(info['iterations']):,} "
                 f"iterations when it was solved); air mass flow "
                 f"{info['air_mass_flow_rate'] * 1e3:.4f} g/s")  # fmt: skip
-    criterion = {"residual": "density residual below gas.steady_tolerance",
-                 "mass_flow": "inlet mass flow steady to gas.steady_mass_flow_change"}  # fmt: skip
-    head = (f"  gas steady state converged after {int(info['iterations']):,} iterations "
-            f"({criterion.get(info.get('convergence_criterion') or '', 'converged')})"
-            if info.get("converged") else
-            f"  gas steady state NOT converged after {int(info['iterations']):,} iterations "
-            f"(the limit; residual {info['residual']:.2e})")  # fmt: skip
     wall = info.get("wall_time_s")
-    tail = f" in {wall:.0f} s" if isinstance(wall, int | float) else ""
-    return f"{head}{tail}; air mass flow {info['air_mass_flow_rate'] * 1e3:.4f} g/s"
+    text = convergence_text(info, wall if isinstance(wall, int | float) else None)
+    return f"  gas steady state {text}; air mass flow {info['air_mass_flow_rate'] * 1e3:.4f} g/s"

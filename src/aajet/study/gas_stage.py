@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import logging
 import math
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -26,6 +25,7 @@ from aajet.gas.diagnostics import centerline, exit_plane, first_shock_cell, infl
 from aajet.gas.initial import nozzle_initial_guess
 from aajet.io import CheckpointManager
 from aajet.mesh import Mesh
+from aajet.study.progress import GasProgress
 
 logger = logging.getLogger(__name__)
 
@@ -81,19 +81,13 @@ def gas_summary(
         "steady_solver": getattr(result, "solver", "explicit"),
         "iterations": int(result.iterations),
         "residual": float(result.residual),
+        "steady_tolerance": float(p.steady_tolerance),
+        "steady_mass_flow_change": float(p.steady_mass_flow_change),
         "mass_flow_change": (
             float(result.mass_flow_change) if np.isfinite(result.mass_flow_change) else None
         ),
         "cells": int(model.stencil.n_cells),
     }
-
-
-def _progress_bar(total: int, enabled: bool) -> Any:
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="gas steady state", unit="it", file=sys.stderr)
 
 
 def solve_gas(
@@ -118,20 +112,13 @@ def solve_gas(
     exit_radius = 0.5 * float(case.mesh.nozzle_diameter)
     nozzle_initial_guess(model, nozzle_length)
     n_max = params.steady_iteration_limit if max_iterations is None else int(max_iterations)
-    bar = _progress_bar(n_max, progress)
-    start = model.iteration
-
-    def report(p: Any) -> None:
-        if bar is not None:
-            bar.update(p.iteration - start - bar.n)
-            bar.set_postfix(residual=f"{p.residual:.2e}", imbalance=f"{p.imbalance:.2e}")
-
+    bar = GasProgress(n_max, progress)
     try:
-        result = model.solve_steady(max_iterations=n_max, callback=report, callback_every=20)
+        result = model.solve_steady(max_iterations=n_max, callback=bar, callback_every=20)
+        summary = gas_summary(model, result, nozzle_length, exit_radius)
+        bar.finish(summary)
     finally:
-        if bar is not None:
-            bar.close()
-    summary = gas_summary(model, result, nozzle_length, exit_radius)
+        bar.close()
     summary["wall_time_s"] = time.perf_counter() - t_start
     summary["solve_time_s"] = result.wall_time_s
     if not np.isfinite(summary["air_mass_flow_rate"]):

@@ -19,8 +19,10 @@ exist yet, e.g. the exit-plane statistics before the first crossing after
     inlet_air_mass_flow_kg_per_s, outlet_air_mass_flow_kg_per_s
                                 gas mass flow in through the inlet, out through the other patches
                                 (from the last gas update; empty before the first one)
-    gas_residual                relative density residual of the last gas update (empty when the
-                                gas model does not report one)
+    gas_residual                quasi-steady gas (coupling.gas_stepping): RMS momentum residual
+                                of the last relaxation over the RMS filtered particle source,
+                                the ratio coupling.gas_tolerance bounds [-]; empty before the
+                                first update with a particle source and for time-accurate gas
 
 The running statistics use the same selection as the final ones (:mod:`aajet.post.crossings`),
 so the last row's exit-plane values equal those of ``summary.json``.

@@ -1,4 +1,9 @@
-"""The progress bar of the coupled run, with an ETA only once it means something.
+"""The progress bars of a run: the steady gas solve and the coupled run.
+
+The gas bar counts iterations against the solver's limit and shows no ETA (the solve stops
+when its criterion is met, usually well before the limit, so a time to the limit would
+mislead); it ends by saying which criterion was met after how many iterations, or that the
+limit was reached unconverged.
 
 The first coupled steps of a run include Numba compilation (first run only) and the start-up of
 the particle injection, so a rate measured from the start would first predict hours and then
@@ -12,6 +17,7 @@ from __future__ import annotations
 import collections
 import sys
 import time
+from collections.abc import Mapping
 from typing import Any
 
 #: Trailing window of the rate estimate [s of wall time].
@@ -106,6 +112,79 @@ class CoupledProgress:
             f"{model.particles.n_removed}", refresh=False,
         )  # fmt: skip
         self.bar.refresh()
+
+    def close(self) -> None:
+        """Close the bar (idempotent)."""
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def convergence_text(info: Mapping[str, Any], wall_s: float | None = None) -> str:
+    """How a steady gas solve ended, from its summary (:func:`aajet.study.gas_stage.gas_summary`).
+
+    ``'converged after 274 iterations: density residual 9.9e-07 below gas.steady_tolerance =
+    1e-06'``, the mass-flow criterion alike, or ``'NOT converged after 500 iterations (the
+    limit): density residual 2.3e-05, gas.steady_tolerance = 1e-06'``; with ``wall_s`` the
+    wall time follows the iteration count (``'after 274 iterations in 23 s: ...'``).
+    """
+    n = int(info["iterations"])
+    done = f"after {n:,} iterations" + (f" in {wall_s:.0f} s" if wall_s is not None else "")
+    tol = info.get("steady_tolerance")
+    tol_text = f" = {tol:.3g}" if isinstance(tol, int | float) else ""
+    if not info.get("converged"):
+        goal = f", gas.steady_tolerance{tol_text}" if tol_text else ""
+        return f"NOT converged {done} (the limit): density residual {info['residual']:.2g}{goal}"
+    if info.get("convergence_criterion") == "mass_flow":
+        limit = info.get("steady_mass_flow_change")
+        change = info.get("mass_flow_change")
+        limit_text = f" = {limit:.3g}" if isinstance(limit, int | float) else ""
+        value = f" {change:.2g}" if isinstance(change, int | float) else ""
+        return (f"converged {done}: inlet mass flow change{value} below "
+                f"gas.steady_mass_flow_change{limit_text}")  # fmt: skip
+    return (f"converged {done}: density residual {info['residual']:.2g} below "
+            f"gas.steady_tolerance{tol_text}")  # fmt: skip
+
+
+class GasProgress:
+    """tqdm bar over the iterations of the steady gas solve, without an ETA.
+
+    Parameters
+    ----------
+    limit : int
+        The iteration limit of the solve (its total, counting iterations before a resume).
+    enabled : bool
+        False: silent (no bar).
+    start : int
+        Iterations done before this session (a resumed solve).
+    """
+
+    def __init__(self, limit: int, enabled: bool, start: int = 0) -> None:
+        self.bar = None
+        self.start = int(start)
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=int(limit), desc="gas steady state", unit="it",
+                            file=sys.stderr, initial=self.start,
+                            bar_format="{desc}: {n_fmt} of at most {total_fmt} iterations "
+                            "|{bar}| [{elapsed}{postfix}]")  # fmt: skip
+
+    def __call__(self, p: Any) -> None:
+        """Update from a :class:`aajet.gas.SteadyProgress` (absolute iteration numbers)."""
+        if self.bar is not None:
+            self.bar.set_postfix_str(f"density residual {p.residual:.2e}, mass imbalance "
+                                     f"{p.imbalance:.2e}", refresh=False)  # fmt: skip
+            self.bar.update(int(p.iteration) - self.bar.n)
+
+    def finish(self, info: Mapping[str, Any]) -> None:
+        """End the bar with :func:`convergence_text` of the solve's summary ``info``."""
+        if self.bar is None:
+            return
+        self.bar.n = int(info["iterations"])
+        self.bar.bar_format = "{desc} [{elapsed}]"  # the bar gives way to the outcome
+        self.bar.set_description_str(f"gas steady state {convergence_text(info)}", refresh=False)
+        self.close()
 
     def close(self) -> None:
         """Close the bar (idempotent)."""

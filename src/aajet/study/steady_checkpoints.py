@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import logging
 import shutil
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -42,6 +41,7 @@ from aajet.mesh import Mesh
 from aajet.study.checkpointing import GAS_LAGGED
 from aajet.study.gas_stage import gas_cache_key, gas_ready, gas_summary, steady_gas
 from aajet.study.interrupts import DeferredInterrupt, RunInterrupted
+from aajet.study.progress import GasProgress
 
 logger = logging.getLogger(__name__)
 
@@ -50,14 +50,6 @@ CALLBACK_EVERY = 20
 
 #: Gas checkpoints kept (the newest and one before it, in case the newest is damaged).
 KEEP_GAS_CHECKPOINTS = 2
-
-
-def _progress_bar(total: int, enabled: bool) -> Any:
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="gas steady state", unit="it", file=sys.stderr)
 
 
 def gas_checkpoint_manager(out: Path | str) -> CheckpointManager:
@@ -158,9 +150,7 @@ def solve_gas_checkpointed(
     remaining = max(1, n_max - first)
     every = int(case.output.gas_checkpoint_every)
     manager = gas_checkpoint_manager(out) if every > 0 else None
-    bar = _progress_bar(n_max, progress)
-    if bar is not None:
-        bar.update(first)
+    bar = GasProgress(n_max, progress, start=first)
     last = {"checkpoint": first}
 
     def write_checkpoint() -> Path | None:
@@ -179,9 +169,7 @@ def solve_gas_checkpointed(
     with DeferredInterrupt() as interrupt:
 
         def report(p: Any) -> None:
-            if bar is not None:
-                bar.update(p.iteration - bar.n)
-                bar.set_postfix(residual=f"{p.residual:.2e}", imbalance=f"{p.imbalance:.2e}")
+            bar(p)
             if manager is not None and p.iteration - last["checkpoint"] >= every:
                 write_checkpoint()
             if interrupt.requested:
@@ -197,11 +185,11 @@ def solve_gas_checkpointed(
                 max_iterations=remaining, callback=report, callback_every=CALLBACK_EVERY,
                 resume_state=resume_state,
             )
+            summary = gas_summary(model, result, nozzle_length, exit_radius)
+            summary["iterations"] = int(model.iteration)
+            bar.finish(summary)
         finally:
-            if bar is not None:
-                bar.close()
-    summary = gas_summary(model, result, nozzle_length, exit_radius)
-    summary["iterations"] = int(model.iteration)
+            bar.close()
     summary["resumed_from_iteration"] = first
     summary["wall_time_s"] = time.perf_counter() - t_start
     summary["solve_time_s"] = result.wall_time_s
