@@ -87,6 +87,8 @@ def _with_error(value: Any, error: Any, unit: str, scale: float) -> str:
         return f"{significant(v, 6)} ± {significant(e, ERROR_DIGITS)}{suffix}"
     d = decimals_of(e)
     if d > 0:
+        if round(v, d) == 0.0:
+            v = 0.0  # no "-0.000": a value that rounds to zero has no sign
         return f"{v:,.{d}f} ± {e:.{d}f}{suffix}"
     step = 10.0 ** (-d)  # round to tens, hundreds, ... when the error is that large
     return f"{round(v / step) * step:,.0f} ± {round(e / step) * step:,.0f}{suffix}"

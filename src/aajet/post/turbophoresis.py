@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aajet.post.precision import with_error
 from aajet.post.radial import PAPER_NOZZLE_RADIUS, RadialBins
 
 logger = logging.getLogger(__name__)
@@ -265,18 +266,18 @@ def gstar_zones(
             elif abs(mean[0]) - 2.0 * mean_sem[0] > bound:
                 values.append(False)
             else:
-                reasons[name] = (f"the mean G* in r′ = {ranges[0]}, {mean[0]:.2g} ± "
-                                 f"{mean_sem[0]:.2g} 1/m, cannot be told from "
-                                 f"{small_fraction:g} × max |G*| = {bound:.2g} 1/m within "
+                reasons[name] = (f"the mean G* in r′ = {ranges[0]}, "
+                                 f"{with_error(mean[0], mean_sem[0], '1/m')}, cannot be told "
+                                 f"from {small_fraction:g} × max |G*| = {bound:.2g} 1/m within "
                                  "two standard errors")  # fmt: skip
                 values.append(None)
         elif mean[i] == 0.0:
             reasons[name] = f"the mean G* in r′ = {ranges[i]} is 0"
             values.append(None)
         elif abs(mean[i]) <= 2.0 * mean_sem[i]:
-            reasons[name] = (f"the mean G* in r′ = {ranges[i]}, {mean[i]:.2g} ± "
-                             f"{mean_sem[i]:.2g} 1/m, is within two standard errors "
-                             "of 0")  # fmt: skip
+            reasons[name] = (f"the mean G* in r′ = {ranges[i]}, "
+                             f"{with_error(mean[i], mean_sem[i], '1/m')}, is within two "
+                             "standard errors of 0")  # fmt: skip
             values.append(None)
         else:
             values.append(bool(mean[i] > 0.0) if i == 1 else bool(mean[i] < 0.0))
