@@ -249,6 +249,13 @@ def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
     print(f"  results in {out}")
 
 
+def _coupled_flow_text(flow: dict[str, Any] | None) -> str:
+    """``', 0.0740 g/s in the coupled run (inlet, statistics window)'``, or '' without it."""
+    if not flow or not flow.get("samples") or flow.get("inlet_kg_per_s") is None:
+        return ""
+    return f", {flow['inlet_kg_per_s'] * 1e3:.4f} g/s in the coupled run (inlet, statistics window)"
+
+
 def _print_run_summary(s: dict[str, Any], out: Path) -> None:
     from aajet.post.names import words
     from aajet.post.precision import with_error
@@ -262,7 +269,8 @@ def _print_run_summary(s: dict[str, Any], out: Path) -> None:
         + (f" ({total:.0f} s over {sessions} sessions)" if sessions and sessions > 1 else "")
         + f"; particles injected {s['particles_injected']}, in the domain "
         f"{s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
-        f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s"
+        f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s (steady gas)"
+        + _coupled_flow_text(s.get("coupled_air_mass_flow"))
     )
     for plane in ("exit_plane", "free_jet_plane"):
         p = s.get(plane)

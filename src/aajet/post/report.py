@@ -30,7 +30,8 @@ KEY_NUMBERS = (
     ("centerline_axial_velocity_fit", "centerline_axial_velocity_fit_sem",
      "Velocity fit at r′ = 0 (even polynomial)", "m/s", 1.0),
     ("gas_centerline_exit_velocity", None,
-     f"Gas centreline exit velocity U_g,c ({CENTRELINE_DEFINITION})", "m/s", 1.0),
+     f"U_g,c, the scale of u′ in G*: gas centreline velocity at the nozzle exit "
+     f"({CENTRELINE_DEFINITION})", "m/s", 1.0),
     ("gstar_max", "gstar_max_sem", "Largest pseudo-gradient G*_max", "1/m", 1.0),
     ("r_at_gstar_max_m", None, "r′ at G*_max", "mm", 1e3),
 )  # fmt: skip
@@ -177,8 +178,24 @@ def _particles_and_gas(summary: Mapping[str, Any]) -> list[list[str]]:
     rows = [["Particles injected / in the domain / exited", "–",
              " / ".join(f"{c:,}" for c in counts)]]  # fmt: skip
     flow = run.get("air_mass_flow_rate", summary.get("air_mass_flow_rate"))
-    rows.append(["Air mass flow rate (steady gas, through the inlet)", "g/s",
+    rows.append(["Air mass flow rate (steady gas without particles, through the inlet)", "g/s",
                  significant(flow, 4, 1e3)])  # fmt: skip
+    coupled = summary.get("coupled_air_mass_flow") or {}
+    if coupled.get("samples"):
+        for side in ("inlet", "outlet"):
+            value = with_error(coupled.get(f"{side}_kg_per_s"),
+                               coupled.get(f"{side}_sem_kg_per_s"), scale=1e3)  # fmt: skip
+            rows.append([f"Air mass flow rate, coupled run, {side} (mean of "
+                         f"{int(coupled['samples']):,} monitor rows of the statistics window)",
+                         "g/s", value])  # fmt: skip
+    quasi = summary.get("quasi_steady_gas") or {}
+    if quasi.get("updates"):
+        rows.append(["Quasi-steady gas: updates / relaxation iterations", "–",
+                     f"{int(quasi['updates']):,} / {int(quasi.get('iterations') or 0):,}"])
+        rows.append(["Quasi-steady gas: momentum residual / filtered source, mean (largest; "
+                     "tolerance)", "–", f"{significant(quasi.get('residual_ratio_mean'), 2)} ("
+                     f"{significant(quasi.get('residual_ratio_max'), 2)}; "
+                     f"{significant(quasi.get('residual_ratio_tolerance'), 2)})"])  # fmt: skip
     gas = summary.get("gas_steady_state") or {}
     if gas:
         criterion = {"residual": "density-residual test", "mass_flow": "mass-flow test"}

@@ -74,6 +74,13 @@ def test_summary_has_the_coupled_air_mass_flow_of_the_statistics_window(tiny_run
     outlet = rows["outlet_air_mass_flow_kg_per_s"][keep]
     assert flow["outlet_kg_per_s"] == pytest.approx(float(outlet.mean()), rel=1e-12)
     assert flow["inlet_kg_per_s"] == pytest.approx(tiny_run.summary["air_mass_flow_rate"], rel=0.1)
+    # the report and the final line give it beside the steady gas's (without particles)
+    report = (tiny_run.out / "report.md").read_text()
+    assert "| Air mass flow rate, coupled run, inlet (mean of 4 monitor rows" in report
+    assert "| Air mass flow rate (steady gas without particles, through the inlet) |" in report
+    assert "| Quasi-steady gas: updates / relaxation iterations |" in report
+    final = next(line for line in tiny_run.stdout.splitlines() if line.startswith("run "))
+    assert f"{flow['inlet_kg_per_s'] * 1e3:.4f} g/s in the coupled run" in final
 
 
 def test_gas_residual_column_is_the_quasi_steady_relaxation_ratio(tiny_run):
