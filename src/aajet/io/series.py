@@ -30,6 +30,14 @@ from aajet.mesh.io import write_pvd, write_vtu
 logger = logging.getLogger(__name__)
 
 _DIGITS = 6
+#: Decimal places [s] of the times in the index: 1 ps, far below any output interval, so that
+#: 8,000 steps of 50 ns read 0.0004, not 0.0003999999999999248.
+TIME_DECIMALS = 12
+
+
+def _clean(time: float) -> float:
+    """``time`` [s] rounded to :data:`TIME_DECIMALS` places (no accumulated round-off)."""
+    return round(float(time), TIME_DECIMALS)
 
 
 def read_pvd(path: str | os.PathLike) -> list[tuple[float, str]]:
@@ -71,7 +79,7 @@ class _SeriesWriter:
         self._entries: list[tuple[float, str]] = []
         self._next_index = 0
         if restart_time is not None:
-            self._reopen(float(restart_time))
+            self._reopen(_clean(restart_time))
         elif self.pvd_path.exists():
             logger.warning("%s exists; a new series replaces it at the first write", self.pvd_path)
 
@@ -94,7 +102,7 @@ class _SeriesWriter:
             logger.info("%s: no index to resume from; starting a new series", self.pvd_path)
             return
         entries = read_pvd(self.pvd_path)
-        self._entries = [(t, f) for t, f in entries if t <= restart_time]
+        self._entries = [(_clean(t), f) for t, f in entries if _clean(t) <= restart_time]
         indices = [i for i in (self._index_of(f) for _, f in self._entries) if i is not None]
         self._next_index = max(indices) + 1 if indices else 0
         write_pvd(self.pvd_path, self._entries)
@@ -124,6 +132,7 @@ class _SeriesWriter:
 
     def _claim(self, time: float) -> tuple[int, str]:
         """Return (index, name) for an output at ``time``; an equal time reuses the last one."""
+        time = _clean(time)
         if self._entries:
             last_time, last_name = self._entries[-1]
             if time < last_time:
@@ -137,6 +146,7 @@ class _SeriesWriter:
         return self._next_index, self.file_name(self._next_index)
 
     def _commit(self, time: float, index: int, name: str) -> Path:
+        time = _clean(time)
         if self._entries and self._entries[-1][0] == time:
             self._entries.pop()  # the same output time written again replaces the entry
         self._entries.append((time, name))

@@ -107,7 +107,8 @@ def radial_bins(
     if w <= 0.0 or outer <= 0.0:
         raise ValueError("radial_bins: width and outer_radius must be > 0")
     n = max(1, int(math.ceil(outer / w * (1.0 - 1e-9))))
-    return RadialBins(w * np.arange(n + 1))
+    # 15 significant digits: the edges read 1e-05, not 9.999999999999999e-06 (R/14 × k)
+    return RadialBins(np.array([float(f"{e:.15g}") for e in w * np.arange(n + 1)]))
 
 
 def radial_coordinate(

@@ -90,7 +90,7 @@ def plane_summary(stats: PlaneStatistics) -> dict[str, Any]:
         "z_m": stats.z,
         "nozzle_radius_m": stats.nozzle_radius,
         "statistics_start_s": stats.statistics_start,
-        "duration_s": stats.duration,
+        "duration_s": round(stats.duration, 12),  # to 1 ps: no accumulated round-off
         "crossings": sel.count,
         "crossings_recorded": sel.total,
         "crossings_discarded_transient": sel.discarded_transient,

@@ -517,7 +517,8 @@ def run_case(
                     result.status, result.time, sim.step_count, result.wall_time_s)  # fmt: skip
         run_info: dict[str, Any] = {
             "status": result.status,
-            "simulated_time_s": float(model.time),  # the last good state's after a failure
+            # the last good state's after a failure, to 1 ps (no accumulated round-off)
+            "simulated_time_s": round(float(model.time), 12),
             "wall_time_s": time.perf_counter() - t_start,
             "coupled_wall_time_s": result.wall_time_s,
             "steps": sim.step_count,

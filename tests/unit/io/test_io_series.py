@@ -122,3 +122,16 @@ def test_times_must_not_decrease_and_an_equal_time_replaces(tmp_path):
         (1e-5, "particles/particles_000001.vtp"),
     ]
     assert 'NumberOfPoints="3"' in (tmp_path / "particles/particles_000001.vtp").read_text()
+
+
+def test_index_times_carry_no_accumulated_round_off(tmp_path):
+    """8,000 steps of 50 ns and a resume at the accumulated time: the index reads 0.0004."""
+    t = 0.0
+    for _ in range(8000):
+        t += 5e-8
+    assert t != 4e-4
+    write_particles(ParticleSeriesWriter(tmp_path), [0.0, t])
+    assert 'timestep="0.0004"' in (tmp_path / "particles.pvd").read_text()
+    resumed = ParticleSeriesWriter(tmp_path, restart_time=t)
+    assert [time for time, _ in resumed.entries] == [0.0, 4e-4]
+    assert [time for time, _ in listed(tmp_path, "particles")] == [0.0, 4e-4]

@@ -66,7 +66,8 @@ def test_u_prime_and_gstar_exact_on_a_quadratic_variance_profile():
     np.testing.assert_allclose(t.radial_velocity_mean, 2.5, rtol=1e-12)
     np.testing.assert_allclose(t.normalised_rms, np.sqrt(sigma2(b.centres)) / U_GC, rtol=1e-12)
     exact = -dsigma2_dr(b.centres) / U_GC**2  # G* = −d(σ/U)²/dr
-    np.testing.assert_allclose(t.gstar[1:-1], exact[1:-1], rtol=1e-9)
+    # atol: the exact G* crosses zero at one bin centre (2.8e-16 there, round-off of O(1) terms)
+    np.testing.assert_allclose(t.gstar[1:-1], exact[1:-1], rtol=1e-9, atol=1e-12)
     h = b.edges[1] - b.edges[0]
     c2 = -20.0 / R**2 / U_GC**2  # curvature of (σ/U)²: one-sided error ∓ c h at the ends
     assert t.gstar[0] == pytest.approx(exact[0] - c2 * h, rel=1e-9)
