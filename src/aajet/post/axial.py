@@ -59,6 +59,9 @@ class AxialProfile:
     axis_velocity_std : (m,) ndarray
         Standard deviation (ddof = 1) of u_z of the near-axis samples [m/s] (NaN below two
         samples; all NaN when read from an ``axial.csv`` written before the column existed).
+    drag_magnitude_std : (m,) ndarray
+        Standard deviation (ddof = 1) of |F_d| [N] (NaN below two samples; all NaN when read
+        from an ``axial.csv`` written before the column existed).
     """
 
     edges: np.ndarray
@@ -74,10 +77,12 @@ class AxialProfile:
     nozzle_length: float
     statistics_start: float
     axis_velocity_std: np.ndarray | None = None
+    drag_magnitude_std: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        if self.axis_velocity_std is None:
-            object.__setattr__(self, "axis_velocity_std", np.full(self.count.shape, np.nan))
+        for name in ("axis_velocity_std", "drag_magnitude_std"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.full(self.count.shape, np.nan))
 
     @property
     def axial_velocity_sem(self) -> np.ndarray:
@@ -90,6 +95,12 @@ class AxialProfile:
         """Standard error of the near-axis bin means of u_z [m/s]."""
         with np.errstate(invalid="ignore", divide="ignore"):
             return self.axis_velocity_std / np.sqrt(self.axis_count)
+
+    @property
+    def drag_magnitude_sem(self) -> np.ndarray:
+        """Standard error of the bin means of |F_d| [N] (samples taken as independent)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return self.drag_magnitude_std / np.sqrt(self.count)
 
     @property
     def centres(self) -> np.ndarray:
@@ -183,7 +194,9 @@ def axial_profile(
     idx, vel, drag, pos = idx[keep], vel[keep], drag[keep], pos[keep]
     count, u_mean = _bin_mean(idx, vel[:, 2], m)
     u_std = _bin_std(idx, vel[:, 2], u_mean, count, m)
-    _, f_mag = _bin_mean(idx, np.linalg.norm(drag, axis=1), m)  # |F_d|
+    f_abs = np.linalg.norm(drag, axis=1)
+    _, f_mag = _bin_mean(idx, f_abs, m)  # |F_d|
+    f_std = _bin_std(idx, f_abs, f_mag, count, m)
     _, f_z = _bin_mean(idx, drag[:, 2], m)
     ra = centreline_radius(nozzle_radius) if axis_radius is None else float(axis_radius)
     near = np.hypot(pos[:, 0] - axis_xy[0], pos[:, 1] - axis_xy[1]) < ra
@@ -206,4 +219,5 @@ def axial_profile(
         nozzle_length=float(nozzle_length),
         statistics_start=float(statistics_start),
         axis_velocity_std=a_std,
+        drag_magnitude_std=f_std,
     )

@@ -43,6 +43,8 @@ RC = {
 MM = 1e3
 #: What the error bars of every figure are.
 ERROR_BARS = "error bars: ± 1 standard error"
+#: ... and of the figures of shares (binomial errors).
+BINOMIAL_ERROR_BARS = "error bars: ± 1 binomial standard error"
 #: Style of the reference lines.
 EXIT_LINE = {"color": "0.3", "ls": "--", "lw": 1.0}
 WALL_LINE = {"color": "0.45", "ls": "-.", "lw": 1.0}
@@ -89,6 +91,22 @@ def mark_exit(ax: Any, nozzle_length: float, label: bool = True) -> None:
     if math.isfinite(nozzle_length):
         ax.axvline(nozzle_length * MM, label=f"nozzle exit, z = L = {nozzle_length * MM:.3g} mm"
                    if label else None, **EXIT_LINE)  # fmt: skip
+
+
+def mark_wall_band(
+    ax: Any, nozzle_radius: float, particle_diameter: float | None, label: bool = True
+) -> None:
+    """Shade R − d/2 < r′ < R, where no particle centre fits inside the nozzle, labelled.
+
+    A crossing of the nozzle exit cannot lie there, so empty bins there are no result.
+    """
+    if particle_diameter is None or not math.isfinite(particle_diameter):
+        return
+    inner = nozzle_radius - 0.5 * particle_diameter
+    if math.isfinite(nozzle_radius) and 0.0 < inner < nozzle_radius:
+        ax.axvspan(inner * MM, nozzle_radius * MM, color="0.85", alpha=0.6, lw=0, zorder=0,
+                   label=(f"r′ > R − d/2 = {inner * MM:.4g} mm: no particle centre fits in the "
+                          "nozzle" if label else None))  # fmt: skip
 
 
 def mark_wall(ax: Any, nozzle_radius: float, label: bool = True) -> None:

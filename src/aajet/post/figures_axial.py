@@ -44,7 +44,8 @@ def axial_profile_figure(profile: AxialProfile, title: str | None = None) -> Fig
 
     Top: the bin means of u_z of all particles (band: ± 1 standard error) and of the particles
     on the centreline (r′ < R/4, with error bars); bottom: the mean drag force, magnitude and
-    axial component. The nozzle exit is marked and labelled.
+    axial component, with the standard error of the magnitude as a band. The nozzle exit is
+    marked and labelled.
     """
     with figure_style():
         fig, (ax_u, ax_f) = new_figure(2, 1, width=7.0, height=6.4, sharex=True)
@@ -61,8 +62,11 @@ def axial_profile_figure(profile: AxialProfile, title: str | None = None) -> Fig
         mark_exit(ax_u, profile.nozzle_length)
         ax_u.set_ylabel("Mean axial particle velocity u_z [m/s]")
         ax_u.legend(loc="best", fontsize=8)
-        ax_f.plot(z, profile.drag_magnitude_mean * 1e6, "o-", ms=3, color="C3",
-                  label="magnitude |F_d|")  # fmt: skip
+        f, f_se = profile.drag_magnitude_mean * 1e6, profile.drag_magnitude_sem * 1e6
+        ax_f.plot(z, f, "o-", ms=3, color="C3", label="magnitude |F_d|: bin mean")
+        if np.isfinite(f_se).any():
+            ax_f.fill_between(z, f - f_se, f + f_se, color="C3", alpha=0.25, lw=0,
+                              label="magnitude |F_d|: ± 1 standard error")  # fmt: skip
         ax_f.plot(z, profile.drag_axial_mean * 1e6, "--", color="C2",
                   label="axial component F_d,z")  # fmt: skip
         mark_exit(ax_f, profile.nozzle_length, label=False)

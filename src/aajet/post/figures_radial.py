@@ -6,7 +6,8 @@ Functions take one or several :class:`~aajet.post.crossings.PlaneStatistics` (e.
 free-jet plane, or several cases); ``*_figure`` returns the Figure, ``plot_*`` writes the PNG and
 returns the path. Every error bar is ± 1 standard error (crossings taken as independent), and
 says so; the radial axis ends one bin beyond the outermost crossing, at least at the nozzle wall
-r′ = R, which is drawn and labelled.
+r′ = R, which is drawn and labelled. Given the particle diameter d, the band R − d/2 < r′ < R,
+where no particle centre fits inside the nozzle, is shaded and labelled.
 """
 
 from __future__ import annotations
@@ -22,10 +23,12 @@ from matplotlib.figure import Figure
 
 from aajet.post.crossings import PlaneStatistics
 from aajet.post.figure_style import (
+    BINOMIAL_ERROR_BARS,
     ERROR_BARS,
     MM,
     figure_style,
     mark_wall,
+    mark_wall_band,
     new_figure,
     plane_label,
     save_figure,
@@ -57,15 +60,28 @@ def _radial_limit(planes: Sequence[PlaneStatistics], counts: Sequence[np.ndarray
     return 1.02 * right * MM
 
 
-def radial_velocity_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) -> Figure:
-    """Mean axial particle velocity per radial bin (± standard error) with the polynomial fit."""
+def radial_velocity_figure(
+    planes: PlaneStatistics | Sequence[PlaneStatistics], particle_diameter: float | None = None
+) -> Figure:
+    """Mean axial particle velocity per radial bin (± standard error) with the polynomial fit.
+
+    A bin of one crossing has no standard error: it is drawn as an open marker, labelled.
+    """
     planes = _as_list(planes)
     with figure_style():
         fig, (ax,) = new_figure(width=7.0, height=5.6)
+        single_label = True
         for i, p in enumerate(planes):
             b, v = p.bins, p.axial_velocity
-            ax.errorbar(b.centres * MM, v.mean, yerr=v.sem, fmt="o", ms=4, capsize=2,
-                        color=f"C{i}", label=f"{_label(p)}: bin means", zorder=3)  # fmt: skip
+            ax.errorbar(b.centres * MM, np.where(v.count > 1, v.mean, np.nan), yerr=v.sem,
+                        fmt="o", ms=4, capsize=2, color=f"C{i}", label=f"{_label(p)}: bin means",
+                        zorder=3)  # fmt: skip
+            one = v.count == 1
+            if one.any():
+                ax.plot(b.centres[one] * MM, v.mean[one], "o", ms=4, mfc="none", color=f"C{i}",
+                        zorder=3, label="one crossing in the bin: no standard error"
+                        if single_label else None)  # fmt: skip
+                single_label = False
             sampled = np.flatnonzero(v.count > 0)
             if np.isfinite(p.fit.coefficients).all() and sampled.size:
                 # the fit is drawn over the sampled radii only (no extrapolation)
@@ -75,6 +91,7 @@ def radial_velocity_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) 
                 ax.plot(r * MM, p.fit(r), "-", color=f"C{i}",
                         label=f"{words(p.name)}: fit {terms}, u_z(0) = {axis}")  # fmt: skip
         mark_wall(ax, planes[0].nozzle_radius)
+        mark_wall_band(ax, planes[0].nozzle_radius, particle_diameter)
         ax.set_xlim(0.0, _radial_limit(planes, [p.axial_velocity.count for p in planes]))
         ax.set_xlabel("Radial distance from the jet axis r′ [mm]")
         ax.set_ylabel("Mean axial particle velocity u_z [m/s]")
@@ -94,12 +111,14 @@ def _legend_below(fig: Figure, *axes: Any) -> None:
     fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=1)
 
 
-def plot_radial_velocity(planes, path: str | os.PathLike) -> Path:
+def plot_radial_velocity(planes, path: str | os.PathLike, **kwargs: Any) -> Path:
     """Write :func:`radial_velocity_figure`; returns the path."""
-    return save_figure(radial_velocity_figure(planes), path)
+    return save_figure(radial_velocity_figure(planes, **kwargs), path)
 
 
-def concentration_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) -> Figure:
+def concentration_figure(
+    planes: PlaneStatistics | Sequence[PlaneStatistics], particle_diameter: float | None = None
+) -> Figure:
     """Particle number concentration per radial bin: the share of the crossings per unit area
     of the annulus [1/mm²] (± binomial standard error), with the uniform value 1/(πR²)."""
     planes = _as_list(planes)
@@ -124,19 +143,20 @@ def concentration_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) ->
                         xytext=(0, -12), textcoords="offset points", ha="center", fontsize=8,
                         color="0.35")  # fmt: skip
         mark_wall(ax, radius)
+        mark_wall_band(ax, radius, particle_diameter)
         ax.set_xlim(0.0, _radial_limit(planes, [p.concentration.count for p in planes]))
         ax.set_ylim(bottom=0.0)
         ax.set_xlabel("Radial distance from the jet axis r′ [mm]")
         ax.set_ylabel("Share of crossings per area [1/mm²]")
-        ax.set_title(f"Particle number concentration across the jet ({ERROR_BARS})",
+        ax.set_title(f"Particle number concentration across the jet ({BINOMIAL_ERROR_BARS})",
                      fontsize=10.5)  # fmt: skip
         _legend_below(fig, ax)
     return fig
 
 
-def plot_concentration(planes, path: str | os.PathLike) -> Path:
+def plot_concentration(planes, path: str | os.PathLike, **kwargs: Any) -> Path:
     """Write :func:`concentration_figure`; returns the path."""
-    return save_figure(concentration_figure(planes), path)
+    return save_figure(concentration_figure(planes, **kwargs), path)
 
 
 def _shares_of(entry: Any) -> tuple[np.ndarray, np.ndarray, float, float, np.ndarray]:
@@ -185,7 +205,7 @@ def region_shares_figure(cases: Mapping[str, Any], show_gstar: bool = False) -> 
                           f"region 3\nr′ ≥ {e[1]:.3g} mm"])  # fmt: skip
         ax.set_xlabel("Region of the jet cross-section (radial distance r′ [mm])")
         ax.set_ylabel("Share of the crossings [%]")
-        ax.set_title(f"Particle shares of regions 1–3 ({ERROR_BARS})", fontsize=10.5)
+        ax.set_title(f"Particle shares of regions 1–3 ({BINOMIAL_ERROR_BARS})", fontsize=10.5)
         ax.legend(loc="best")
         if has_g:
             ax_g = axes[1]
@@ -208,7 +228,9 @@ def plot_region_shares(cases: Mapping[str, Any], path: str | os.PathLike, **kwar
     return save_figure(region_shares_figure(cases, **kwargs), path)
 
 
-def turbophoresis_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) -> Figure:
+def turbophoresis_figure(
+    planes: PlaneStatistics | Sequence[PlaneStatistics], particle_diameter: float | None = None
+) -> Figure:
     """u′/U_g,c and G* = −∂(u′/U_g,c)²/∂r′ vs r′ (paper Fig. 12), ± standard errors, with the
     zone boundaries of the paper's reading (0.10 and 0.12 mm for R = 0.14 mm) labelled."""
     planes = _as_list(planes)
@@ -237,18 +259,21 @@ def turbophoresis_figure(planes: PlaneStatistics | Sequence[PlaneStatistics]) ->
         ax_g.axhline(0.0, color="k", lw=0.8, label="G* = 0")
         for ax in (ax_u, ax_g):
             mark_wall(ax, radius, label=ax is ax_u)
+            mark_wall_band(ax, radius, particle_diameter, label=ax is ax_u)
         with_data = [p for p in planes if p.turbophoresis is not None]
         right = _radial_limit(with_data, counts) if with_data else 1.02 * radius * MM
         ax_g.set_xlim(0.0, right)
+        for ax in (ax_u, ax_g):  # 3.0 × 10⁻⁴ with the power once above the axis, not 0.00030
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3), useMathText=True)
         ax_u.set_ylabel("u′ / U_g,c [–]")
-        ax_u.set_title(f"Radial velocity fluctuation u′ and pseudo-gradient G* ({ERROR_BARS})",
-                       fontsize=10.5)  # fmt: skip
+        ax_u.set_title(f"Radial velocity fluctuation u′ and pseudo-gradient G* across the jet\n"
+                       f"({ERROR_BARS})", fontsize=10.5)  # fmt: skip
         ax_g.set_ylabel("G* = −∂(u′/U_g,c)²/∂r′ [1/m]")
         ax_g.set_xlabel("Radial distance from the jet axis r′ [mm]")
         _legend_below(fig, ax_u, ax_g)
     return fig
 
 
-def plot_turbophoresis(planes, path: str | os.PathLike) -> Path:
+def plot_turbophoresis(planes, path: str | os.PathLike, **kwargs: Any) -> Path:
     """Write :func:`turbophoresis_figure`; returns the path."""
-    return save_figure(turbophoresis_figure(planes), path)
+    return save_figure(turbophoresis_figure(planes, **kwargs), path)

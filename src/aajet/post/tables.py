@@ -85,6 +85,7 @@ def write_axial_csv(path: str | os.PathLike, profile: AxialProfile) -> Path:
             "u_z_mean_m_per_s": profile.axial_velocity_mean,
             "u_z_std_m_per_s": profile.axial_velocity_std,
             "drag_magnitude_mean_N": profile.drag_magnitude_mean,
+            "drag_magnitude_std_N": profile.drag_magnitude_std,
             "drag_z_mean_N": profile.drag_axial_mean,
             "axis_count": profile.axis_count,
             "axis_u_z_mean_m_per_s": profile.axis_velocity_mean,
@@ -165,5 +166,9 @@ def read_axial_csv(
         axis_velocity_std=(
             np.asarray(cols["axis_u_z_std_m_per_s"], dtype=float)
             if "axis_u_z_std_m_per_s" in cols else None
+        ),
+        drag_magnitude_std=(
+            np.asarray(cols["drag_magnitude_std_N"], dtype=float)
+            if "drag_magnitude_std_N" in cols else None
         ),
     )

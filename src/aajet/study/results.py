@@ -160,11 +160,18 @@ def write_results(
             logger.warning("figure %s not written: %s", name, error)
 
     core = centreline_text(radius)
+    # the smallest particles come closest to the wall: R − d_min/2 bounds the exit crossings
+    p_cfg = case.particles
+    d_min = p_cfg.diameter if p_cfg.diameter_distribution == "fixed" else p_cfg.diameter_min
+    wall_band = {"particle_diameter": float(d_min)}
+    band = ("Shaded: R − d/2 < r′ < R, where no particle centre fits inside the nozzle (no "
+            "exit crossing can lie there).")
     window = f"t = {t_stat * 1e3:.3g}–{t_end * 1e3:.3g} ms"
     errors = "Error bars and bands: ± 1 standard error of the mean, samples taken as independent."
     figure("Particle velocity and drag force along the nozzle and free jet (paper Fig. 9)",
            f"Bin means over the particle snapshots of {window}, all particles and those on the "
-           f"centreline ({core}); bottom: the mean fluid force on a particle. {errors}",
+           f"centreline ({core}); bottom: the mean drag force on a particle, its magnitude "
+           f"(with its standard error as a band) and axial component. {errors}",
            "axial_velocity_drag.png", plot_axial_profile, axial)  # fmt: skip
     figure("Centreline particle velocity against the 1-D theory (paper Figs. 5–6)",
            f"Simulated: mean axial velocity of the particles with {core} per 0.1 mm bin, "
@@ -175,13 +182,15 @@ def write_results(
     figure("Axial particle velocity across the nozzle exit and the free-jet section "
            "(paper Fig. 10b)",
            f"Mean axial velocity of the crossings per radial bin (width R/14), {window}, with "
-           f"the even-polynomial fit. {errors}", "radial_velocity.png", plot_radial_velocity,
-           [exit_stats, jet_stats])  # fmt: skip
+           f"the even-polynomial fit; open markers: bins of one crossing (no standard error). "
+           f"{band} {errors}", "radial_velocity.png", plot_radial_velocity,
+           [exit_stats, jet_stats], **wall_band)  # fmt: skip
     figure("Particle number concentration across the nozzle exit and the free-jet section "
            "(paper Figs. 10c, 13)",
            f"Share of the crossings of {window} per unit annulus area; the dotted line is a "
-           "uniform distribution over the nozzle section. Error bars: ± 1 binomial standard "
-           "error.", "concentration.png", plot_concentration, [exit_stats, jet_stats])  # fmt: skip
+           f"uniform distribution over the nozzle section. {band} Error bars: ± 1 binomial "
+           "standard error.", "concentration.png", plot_concentration, [exit_stats, jet_stats],
+           **wall_band)  # fmt: skip
     figure("Shares of regions 1–3 (paper Figs. 13b, 16)",
            f"Share of the crossings of {window} in each region of the cross-section. Error "
            "bars: ± 1 binomial standard error.", "region_shares.png", plot_region_shares,
@@ -191,8 +200,8 @@ def write_results(
            f"u′: RMS of the radial particle velocity per radial bin, {window}; U_g,c = "
            f"{ugc:.0f} m/s, the gas centreline exit velocity ({core}); G* its derivative "
            "(three-point formula). The dotted lines are the zone boundaries of the paper's "
-           f"reading. {errors}", "turbophoresis.png", plot_turbophoresis,
-           [exit_stats, jet_stats])  # fmt: skip
+           f"reading. {band} {errors}", "turbophoresis.png", plot_turbophoresis,
+           [exit_stats, jet_stats], **wall_band)  # fmt: skip
     at_end = f"at the end of the run, t = {t_end * 1e3:.3g} ms"
     figure("Gas velocity, Mach number, k and ε across the nozzle exit (paper Figs. 11, 17)",
            f"The gas {at_end}: volume-weighted bin means (width R/7) over the two cell layers "

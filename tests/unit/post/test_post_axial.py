@@ -41,6 +41,11 @@ def test_bin_means_are_the_pooled_sample_means():
         fz = 2e-6 - 2e-4 * zi
         assert prof.drag_axial_mean[i] == pytest.approx(np.mean(fz), rel=1e-12)
         assert prof.drag_magnitude_mean[i] == pytest.approx(np.mean(np.hypot(1e-7, fz)), rel=1e-12)
+        f_abs = np.hypot(1e-7, fz)
+        assert prof.drag_magnitude_std[i] == pytest.approx(np.std(f_abs, ddof=1), rel=1e-9)
+        assert prof.drag_magnitude_sem[i] == pytest.approx(
+            np.std(f_abs, ddof=1) / np.sqrt(f_abs.size), rel=1e-9
+        )
     np.testing.assert_array_equal(prof.axis_count, prof.count)  # all on the axis
 
 

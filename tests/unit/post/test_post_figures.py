@@ -29,6 +29,7 @@ from aajet.post import (
 from aajet.theory.particle_velocity import centreline_velocity
 
 R, L = 0.14e-3, 7e-3
+D = 27e-6  # particle diameter
 UNIT = re.compile(r"\[[^\]]+\]")
 
 
@@ -90,10 +91,10 @@ def builders(res):
     return {
         "axial": lambda: axial_profile_figure(res["axial"]),
         "theory": lambda: theory_comparison_figure(res["axial"], res["theory"], res["axial"]),
-        "radial_velocity": lambda: radial_velocity_figure([res["exit"], res["jet"]]),
-        "concentration": lambda: concentration_figure([res["exit"], res["jet"]]),
+        "radial_velocity": lambda: radial_velocity_figure([res["exit"], res["jet"]], D),
+        "concentration": lambda: concentration_figure([res["exit"], res["jet"]], D),
         "regions": lambda: region_shares_figure(cases),
-        "turbophoresis": lambda: turbophoresis_figure([res["exit"], res["jet"]]),
+        "turbophoresis": lambda: turbophoresis_figure([res["exit"], res["jet"]], D),
         "gas": lambda: gas_exit_figure({"0.60 MPa": res["gas"], "copy": res["gas"]}),
     }
 
@@ -202,3 +203,36 @@ def test_concentration_axis_fits_the_data(results):
     fig = concentration_figure([jet])
     last = np.flatnonzero(jet.concentration.count > 0)[-1]
     assert fig.axes[0].get_xlim()[1] <= 1.02 * jet.bins.edges[min(last + 2, jet.bins.size)] * 1e3
+
+
+@pytest.mark.parametrize("name", ["radial_velocity", "concentration", "turbophoresis"])
+def test_the_band_no_particle_centre_reaches_is_shaded_and_labelled(results, name):
+    """R − d/2 < r′ < R holds no exit crossing: shaded, with the radius in the legend."""
+    fig = builders(results)[name]()
+    assert any("r′ > R − d/2 = 0.1265 mm: no particle centre fits in the nozzle" in t
+               for t in _texts(fig))  # fmt: skip
+    spans = [p for a in fig.axes for p in a.patches if (p.get_label() or "").startswith("r′ > R")]
+    extent = spans[0].get_window_extent().transformed(spans[0].axes.transData.inverted())
+    assert extent.x0 == pytest.approx((R - D / 2) * 1e3) and extent.x1 == pytest.approx(R * 1e3)
+
+
+def test_a_bin_of_one_crossing_is_an_open_marker_without_error_bar(results):
+    """One crossing has no standard error: not drawn as if it were exact."""
+    from dataclasses import replace
+
+    v = results["exit"].axial_velocity
+    count, sem = v.count.copy(), v.sem.copy()
+    count[0], sem[0] = 1, np.nan
+    p = replace(results["exit"], axial_velocity=replace(v, count=count, sem=sem))
+    fig = radial_velocity_figure([p])
+    ax = fig.axes[0]
+    open_markers = [line for line in ax.get_lines() if line.get_markerfacecolor() == "none"]
+    assert len(open_markers) == 1 and open_markers[0].get_xdata()[0] == p.bins.centres[0] * 1e3
+    assert "one crossing in the bin: no standard error" in _texts(fig)
+    bars = next(c for c in ax.containers if c.__class__.__name__ == "ErrorbarContainer")
+    assert np.isnan(bars.lines[0].get_ydata()[0])  # the error-bar series leaves it out
+
+
+def test_the_drag_panel_has_its_standard_error_band(results):
+    fig = axial_profile_figure(results["axial"])
+    assert "magnitude |F_d|: ± 1 standard error" in _texts(fig)

@@ -112,7 +112,7 @@ def test_axial_csv_reads_back_exactly(tmp_path):
                           snapshots=prof.snapshots, nozzle_length=prof.nozzle_length)  # fmt: skip
     for name in ("edges", "count", "axial_velocity_mean", "axial_velocity_std",
                  "drag_magnitude_mean", "drag_axial_mean", "axis_count", "axis_velocity_mean",
-                 "axis_velocity_std"):  # fmt: skip
+                 "axis_velocity_std", "drag_magnitude_std"):  # fmt: skip
         np.testing.assert_array_equal(getattr(back, name), getattr(prof, name), err_msg=name)
     assert back.axis_radius == 7e-5 and back.snapshots == prof.snapshots
     (tmp_path / "bad.csv").write_text("z_m,count\n0.1,3\n")
