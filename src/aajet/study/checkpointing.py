@@ -297,8 +297,9 @@ def _refuse_other_case(path: Path, header: Any, data: dict, case: Case) -> None:
                       for key, before, now in changes)  # fmt: skip
     raise CheckpointError(
         f"checkpoint {path} was written with other settings: {shown}. A resume may change only "
-        "run.end_time and [output]; resume with the checkpoint's settings, or start again with "
-        "--overwrite (or another --out)"
+        "run.end_time and [output]; resume with the checkpoint's settings, start again with "
+        "--overwrite (or another --out), or start the new settings from this run's state with "
+        f"'--from {Path(path).parent.parent} --out NEW_DIR'"
     )
 
 

@@ -213,6 +213,7 @@ def test_resume_refuses_another_case_and_a_missing_checkpoint(reference, capsys)
     assert "particles.mass_flow_rate: '0.5 g/s' in the checkpoint, '0.4 g/s' now" in err
     assert "run.seed: 12345 in the checkpoint, 7 now" in err
     assert "run.end_time" not in err.split("A resume may")[0]
+    assert f"'--from {reference['out']} --out NEW_DIR'" in err  # the other way to new settings
     # end_time and [output] may change: same fingerprint
     longer = [*OVERRIDES, 'run.end_time="8 us"', 'output.every="2 us"']
     assert resume_fingerprint(load_case(None, longer)) == resume_fingerprint(
