@@ -29,8 +29,10 @@ def test_docs_and_case_files_cite_only_shipped_files(path):
             continue
         shipped = (ROOT / ref).is_file() or (ROOT / "docs" / ref).is_file()
         assert shipped, f"{path.name} cites {ref}, which does not exist"
-    for ref in re.findall(r"\b(examples/[\w.]+\.py)\b", text):
+    for ref in re.findall(r"\b((?:examples|benchmarks)/[\w.]+\.py)\b", text):
         assert (ROOT / ref).is_file(), f"{path.name} cites {ref}, which does not exist"
+    for ref in re.findall(r"\b(tests/[\w/]+(?:\.py)?)", text):
+        assert (ROOT / ref).exists(), f"{path.name} cites {ref}, which does not exist"
 
 
 @pytest.mark.parametrize("path", SRC, ids=lambda p: str(p.relative_to(ROOT / "src")))
@@ -48,9 +50,10 @@ def test_docs_and_case_files_cite_no_tracker_issue(path):
     assert not re.search(r"\bissue \d", path.read_text(encoding="utf-8")), path.name
 
 
-def test_the_source_distribution_ships_docs_and_examples():
+def test_the_source_distribution_ships_docs_examples_benchmarks_and_tests():
     manifest = (ROOT / "MANIFEST.in").read_text()
-    assert "graft docs" in manifest and "graft examples" in manifest
+    for folder in ("docs", "examples", "benchmarks", "tests"):  # all cited by the docs
+        assert f"graft {folder}" in manifest, folder
 
 
 def _physics_sections() -> set[str]:
