@@ -20,6 +20,7 @@ from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post.centreline import CENTRELINE_DEFINITION
 from aajet.post.precision import NOT_EVALUABLE, significant, with_error
 from aajet.post.report_header import header_rows
+from aajet.post.turbophoresis import ZONE_STATEMENTS, zone_statements
 
 #: Key numbers of a plane: (summary key, standard-error key or None, label, unit, scale).
 KEY_NUMBERS = (
@@ -36,12 +37,8 @@ KEY_NUMBERS = (
     ("r_at_gstar_max_m", None, "r′ at G*_max", "mm", 1e3),
 )  # fmt: skip
 PLANES = (("exit_plane", "nozzle exit"), ("free_jet_plane", "free-jet section"))
-#: The paper's G* statements (§4.3) by key of ``gstar_zones``.
-ZONE_TEXT = (
-    ("inner_small", "G* small for r′ < 0.10 mm"),
-    ("middle_positive", "G* > 0 for 0.10–0.12 mm"),
-    ("outer_negative", "G* < 0 for 0.12–0.14 mm"),
-)
+#: The paper's G* statements (§4.3) by key of ``gstar_zones`` (radii of the 0.28 mm nozzle).
+ZONE_TEXT = tuple(ZONE_STATEMENTS.items())
 
 
 def _fmt(value: Any, scale: float = 1.0) -> str:
@@ -151,8 +148,11 @@ def _zone_lines(summary: Mapping[str, Any]) -> list[str]:
         if not zones:
             continue
         reasons = zones.get("not_evaluable") or {}
+        edges, radius = zones.get("edges_m"), (summary.get(key) or {}).get("nozzle_radius_m")
+        texts = (zone_statements(edges, radius).items()
+                 if edges and isinstance(radius, int | float) else ZONE_TEXT)  # fmt: skip
         parts = []
-        for name, text in ZONE_TEXT:
+        for name, text in texts:
             value = zones.get(name)
             if value is None:
                 parts.append(f"{text}: not evaluable ({reasons.get(name, 'no valid bin')})")

@@ -130,6 +130,17 @@ ZONE_STATEMENTS = {
 }
 
 
+def zone_statements(edges: np.ndarray, nozzle_radius: float) -> dict[str, str]:
+    """The three statements with the zone radii of this nozzle [mm] (:data:`ZONE_STATEMENTS`
+    for the paper's R = 0.14 mm; scaled with R otherwise, and then said so)."""
+    a, b, c = (f"{x * 1e3:.3g}" for x in (edges[0], edges[1], nozzle_radius))
+    scaled = ("" if math.isclose(nozzle_radius, PAPER_NOZZLE_RADIUS, rel_tol=1e-6)
+              else " (the paper's zones scaled with R)")  # fmt: skip
+    return {"inner_small": f"G* small for r′ < {a} mm{scaled}",
+            "middle_positive": f"G* > 0 for {a}–{b} mm",
+            "outer_negative": f"G* < 0 for {b}–{c} mm"}  # fmt: skip
+
+
 @dataclass(frozen=True)
 class GStarZones:
     """The paper's three-zone reading of G* (§4.3).

@@ -198,3 +198,15 @@ def test_zone_sign_within_two_standard_errors_is_not_evaluable():
         assert (value is None) == (not significant)
         if value is None:
             assert "within two standard errors" in t.zones.not_evaluable[name]
+
+
+def test_zone_statements_name_the_radii_of_the_nozzle():
+    """The report's G* statements give this nozzle's zone radii, not always the paper's."""
+    from aajet.post.turbophoresis import ZONE_FRACTIONS, zone_statements
+
+    paper = zone_statements(0.14e-3 * np.asarray(ZONE_FRACTIONS), 0.14e-3)
+    assert paper["middle_positive"] == "G* > 0 for 0.1–0.12 mm"
+    assert "scaled" not in paper["inner_small"]
+    wide = zone_statements(0.23e-3 * np.asarray(ZONE_FRACTIONS), 0.23e-3)
+    assert wide["outer_negative"] == "G* < 0 for 0.197–0.23 mm"
+    assert wide["inner_small"] == "G* small for r′ < 0.164 mm (the paper's zones scaled with R)"
