@@ -276,6 +276,12 @@ def _print_run_summary(s: dict[str, Any], out: Path) -> None:
         p = s.get(plane)
         if not p:
             continue
+        if not p.get("crossings"):
+            start = p.get("statistics_start_s")
+            after = f" after the statistics start t = {start * 1e3:.3g} ms" if start else ""
+            print(f"  {words(plane)}: no crossings{after}: its statistics are not evaluable "
+                  "(a longer run.end_time gives the particles time to reach it)")  # fmt: skip
+            continue
         shares = ", ".join(with_error(f, e, scale=100.0) for f, e in
                            zip(p["region_shares"], p.get("region_shares_sem") or [None] * 3,
                                strict=True))  # fmt: skip

@@ -32,6 +32,10 @@ def test_banner_comes_first_then_mesh_then_gas_then_the_monitor_lines(tiny_run):
     assert mesh < gas < first_row
     log = (tiny_run.out / "log.txt").read_text()
     assert f"aajet {__version__}: case quickstart" in log and "cells" in log
+    # 4 µs: no particle reached the planes; the final lines say so, not "not evaluable" x 6
+    assert any(line.startswith("  nozzle exit: no crossings after the statistics start "
+                               "t = 0.001 ms: its statistics are not evaluable")
+               for line in lines)  # fmt: skip
 
 
 def test_monitor_csv_has_a_row_per_output_interval_and_reads_back(tiny_run):
