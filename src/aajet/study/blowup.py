@@ -1,6 +1,6 @@
 """A cheap check after every coupled step: a blow-up is caught at the step it appears.
 
-The full health check of a run (:func:`aajet.study.pipeline.health_check`: particles inside
+The full health check of a run (:func:`aajet.study.health.health_check`: particles inside
 the mesh, contact overlaps) runs every few dozen steps; a numerical blow-up of the gas (a
 time step past its stability limit, a diverging source) turns the state non-finite within a
 step or two, and checking only every few dozen steps would let it spread and be found late,

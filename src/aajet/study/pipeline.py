@@ -49,18 +49,20 @@ from aajet.io import (
 )
 from aajet.io.run_folder import prepare_run_folder
 from aajet.mesh import build_mesh
-from aajet.simulation import Schedule, Simulation, SimulationError
+from aajet.simulation import Schedule, Simulation
 from aajet.study import checkpointing
 from aajet.study.banner import gas_line, mesh_line, run_banner
 from aajet.study.blowup import blowup_check, fixed_step_note
 from aajet.study.from_run import apply_initial_state, read_initial_state
 from aajet.study.gas_outputs import write_gas_outputs
+from aajet.study.health import health_check
 from aajet.study.interrupts import RunInterrupted, last_signal, sigterm_as_interrupt
 from aajet.study.kernels import compile_gas_kernels
 from aajet.study.monitor import Reporter, RunMonitor, RunSessions
 from aajet.study.preflight import preflight
 from aajet.study.progress import CoupledProgress
 from aajet.study.results import write_results, write_stage_summary
+from aajet.study.run_checkpoints import RunCheckpoints, health_check_callback
 from aajet.study.steady_checkpoints import steady_gas_checkpointed
 from aajet.study.threads import numba_threads
 
@@ -73,212 +75,6 @@ FREE_JET_PLANE_OFFSET_CELLS = 0.5
 
 #: Health checks (and the in-memory copy of the last good state) every this many steps.
 HEALTH_CHECK_EVERY = 50
-
-#: A contact whose overlap exceeds this fraction of the (smaller) particle diameter stops the
-#: run: the time step is too large for the impact velocities (the contact "explodes").
-MAX_OVERLAP_RATIO = 0.2
-
-
-def _point(x: np.ndarray) -> str:
-    """``(x, y, z)`` with 6 significant digits."""
-    return "(" + ", ".join(f"{float(v):.6g}" for v in x) + ")"
-
-
-def _largest_overlap(particles: Any) -> tuple[float, int, str]:
-    """(overlap / diameter, particle index, "wall" or "pair") of the deepest contact now.
-
-    Wall overlaps come from the last force evaluation of the DEM (``wall_new_overlap`` of the
-    ``wall_count`` merged contacts); pair overlaps are computed from the positions of the
-    pairs of the neighbour list.
-    """
-    s, nl = particles.state, particles.neighbors
-    n = s.n
-    best, where, kind = 0.0, -1, "wall"
-    if n == 0:
-        return best, where, kind
-    count = np.asarray(s.wall_count[:n])
-    if count.max(initial=0) > 0:
-        slots = np.arange(s.wall_new_overlap.shape[1])[None, :] < count[:, None]
-        overlap = np.where(slots, s.wall_new_overlap[:n], 0.0).max(axis=1)
-        ratio = overlap / (2.0 * s.radius[:n])
-        i = int(np.argmax(ratio))
-        best, where = float(ratio[i]), i
-    n_rows = min(n, len(nl.row_start) - 1, int(getattr(nl, "n_built", n)))
-    if n_rows > 0:
-        starts = np.asarray(nl.row_start[: n_rows + 1], dtype=np.int64)
-        n_pairs = int(starts[-1])
-        if n_pairs > 0:
-            i = np.repeat(np.arange(n_rows), np.diff(starts))
-            j = np.asarray(nl.pair_j[:n_pairs], dtype=np.int64)
-            ok = j < n
-            i, j = i[ok], j[ok]
-            dist = np.linalg.norm(s.position[i] - s.position[j], axis=1)
-            rsum = s.radius[i] + s.radius[j]
-            ratio = (rsum - dist) / (2.0 * np.minimum(s.radius[i], s.radius[j]))
-            if ratio.size:
-                k = int(np.argmax(ratio))
-                if ratio[k] > best:
-                    best, where, kind = float(ratio[k]), int(i[k]), "pair"
-    return best, where, kind
-
-
-def health_check(model: Any, max_overlap_ratio: float = MAX_OVERLAP_RATIO) -> None:
-    """Check the gas and particle state of ``model``; raise SimulationError on a failure.
-
-    Checked: finite, positive gas density and pressure; finite particle positions and
-    velocities; every particle inside the gas mesh (a particle outside that was not removed
-    has tunnelled through a wall); contact overlaps below ``max_overlap_ratio`` × diameter.
-
-    Parameters
-    ----------
-    model : CoupledModel
-        The coupled model, between two steps.
-    max_overlap_ratio : float
-        Largest admissible overlap / diameter of a particle–wall or particle–particle contact.
-
-    Raises
-    ------
-    SimulationError
-        Naming the quantity and the cell or particle (id and position).
-    """
-    gas = model.gas
-    for name in ("density", "pressure"):
-        field = np.asarray(getattr(gas, name))
-        bad = np.flatnonzero(~np.isfinite(field) | (field <= 0.0))
-        if bad.size:
-            c = int(bad[0])
-            where = f"cell {c} at {_point(gas.mesh.cell_centres[c])} m"
-            raise SimulationError(
-                f"non-positive or non-finite gas {name} ({float(field[c])!r})", where
-            )
-    p = model.particles
-    n = p.n
-    if not n:
-        return
-    s = p.state
-
-    def particle(i: int) -> str:
-        return f"particle id {int(s.ids[i])} at {_point(s.position[i])} m"
-
-    for name in ("position", "velocity"):
-        bad = np.flatnonzero(~np.all(np.isfinite(getattr(s, name)[:n]), axis=1))
-        if bad.size:
-            raise SimulationError(f"non-finite particle {name}", particle(int(bad[0])))
-    from aajet.coupling.locate import locate_particles
-
-    host = locate_particles(model.locator, s.position[:n], s.host_cell[:n].copy()).host
-    bad = np.flatnonzero(host < 0)
-    if bad.size:
-        raise SimulationError(
-            f"{bad.size} particle(s) outside the gas mesh (tunnelled through a wall; "
-            "reduce particles.time_step)", particle(int(bad[0])),
-        )  # fmt: skip
-    ratio, i, kind = _largest_overlap(p)
-    if ratio > max_overlap_ratio:
-        raise SimulationError(
-            f"{kind} contact overlap {ratio:.3g} × diameter > {max_overlap_ratio:g} (the "
-            "contact exploded; reduce particles.time_step)", particle(i),
-        )  # fmt: skip
-
-
-class _RunCheckpoints:
-    """Checkpoints of the coupled run: periodic, last good state, failure and interrupt."""
-
-    def __init__(
-        self,
-        out: Path,
-        case: Case,
-        model: Any,
-        schedules: dict[str, Schedule],
-        snapshots: list,
-        case_toml: str,
-        fingerprint: str,
-        gas_info: dict,
-    ) -> None:
-        self.case, self.model, self.schedules = case, model, schedules
-        self.snapshots, self.case_toml, self.fingerprint = snapshots, case_toml, fingerprint
-        self.gas_info = gas_info
-        self.manager = checkpointing.checkpoint_manager(out, case.output.keep_checkpoints)
-        self.last_good: dict[str, Any] | None = None
-        self.last_written: Path | None = None
-
-    def capture(self, sim: Simulation) -> dict[str, Any]:
-        return checkpointing.capture_state(
-            self.model, sim.step_count, self.schedules, self.snapshots, self.case_toml,
-            self.fingerprint, self.gas_info,
-        )  # fmt: skip
-
-    def write_state(self, state: dict[str, Any]) -> Path:
-        clock = state["clock"]
-        self.last_written = self.manager.write(
-            state, clock["time"], clock["step"], case_name=self.case.case.name,
-            fingerprint=self.fingerprint,
-        )  # fmt: skip
-        return self.last_written
-
-    def periodic(self, sim: Simulation) -> None:
-        """Checkpoint of the current state (its own schedule marked first), after a full
-        health check; it becomes the last good state."""
-        health_check(sim.model)
-        self.schedules["checkpoint"].mark(sim.time, time.perf_counter())
-        state = self.capture(sim)
-        self.write_state(state)
-        self.last_good = state
-
-    def restore_last_good(self) -> bool:
-        """Put the last good state back into the model (and the snapshots); True if done.
-
-        After a failure the model holds the broken state; the outputs are then those of the
-        last good state, the one the checkpoint holds.
-        """
-        if self.last_good is None:
-            return False
-        try:
-            _, restored = checkpointing.restore_state(self.last_good, self.model, self.schedules)
-        except (ValueError, KeyError) as exc:
-            logger.error("could not restore the last good state: %s", exc)
-            return False
-        self.snapshots[:] = restored
-        return True
-
-    def remember(self, sim: Simulation) -> None:
-        """In-memory copy of the state, taken after a successful health check."""
-        self.last_good = self.capture(sim)
-
-    def on_failure(self, sim: Simulation) -> None:
-        if self.last_good is None:
-            logger.error("no good state to checkpoint (the run failed before the first check)")
-            return
-        path = self.write_state(self.last_good)
-        clock = self.last_good["clock"]
-        logger.error("checkpoint of the last good state (t = %.6e s, step %d): %s",
-                     clock["time"], clock["step"], path)  # fmt: skip
-        self.restore_last_good()
-
-    def on_interrupt(self, sim: Simulation) -> None:
-        if sim.in_step:  # interrupted inside a step: the current state is half updated
-            if self.last_good is None:
-                logger.warning("interrupted inside the first steps: no checkpoint written")
-                return
-            path = self.write_state(self.last_good)
-            self.restore_last_good()
-        else:
-            path = self.write_state(self.capture(sim))
-        logger.warning("interrupted: checkpoint %s written; continue with 'aajet run CASE "
-                       "--resume --out %s'", path, self.manager.directory.parent)  # fmt: skip
-
-
-def _health_check(every: int, checkpoints: _RunCheckpoints | None = None):
-    """Check of the state every ``every`` steps; keeps the last good state in memory."""
-
-    def check(sim: Simulation) -> None:
-        if sim.step_count % every:
-            return
-        health_check(sim.model)
-        if checkpoints is not None:
-            checkpoints.remember(sim)
-
-    return check
 
 
 def run_case(
@@ -316,7 +112,7 @@ def run_case(
         t = 0; the results are those of an uninterrupted run.
     checks : sequence of callable
         Extra checks called after every coupled step, before the health check (monitoring,
-        tests); they may raise :class:`SimulationError` or ``KeyboardInterrupt``.
+        tests); they may raise :class:`aajet.simulation.SimulationError` or ``KeyboardInterrupt``.
     overwrite : bool
         Delete the checkpoints of an earlier run in ``out_dir`` and start from t = 0 (without it
         or ``resume``, a folder holding checkpoints is refused, that of a completed run too).
@@ -456,7 +252,7 @@ def run_case(
         carried = None
         if initial is not None:
             carried = apply_initial_state(model, initial)
-        checkpoints = _RunCheckpoints(out, case, model, schedules, snapshots, case_toml,
+        checkpoints = RunCheckpoints(out, case, model, schedules, snapshots, case_toml,
                                       fingerprint, gas_info)  # fmt: skip
         callbacks: list[tuple[Schedule, Any]] = []
 
@@ -502,7 +298,7 @@ def run_case(
         callbacks.append((Schedule(wall_interval=0.5, at_end=True), progress_bar))
         sim = Simulation(
             model, case.run.end_time, callbacks=callbacks,
-            checks=[*checks, blowup_check, _health_check(HEALTH_CHECK_EVERY, checkpoints)],
+            checks=[*checks, blowup_check, health_check_callback(HEALTH_CHECK_EVERY, checkpoints)],
             on_failure=[checkpoints.on_failure], on_interrupt=[checkpoints.on_interrupt],
             defer_interrupt=True,
         )  # fmt: skip

@@ -15,7 +15,7 @@ from aajet.coupling import CoupledModel
 from aajet.io.checkpoint import CheckpointManager
 from aajet.simulation import SimulationError
 from aajet.study import run_case
-from aajet.study.pipeline import health_check
+from aajet.study.health import health_check
 
 OVERRIDES = [
     'mesh.cell_size=["70 um","70 um","110 um"]',
