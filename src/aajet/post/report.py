@@ -186,8 +186,8 @@ def _particles_and_gas(summary: Mapping[str, Any]) -> list[list[str]]:
             value = with_error(coupled.get(f"{side}_kg_per_s"),
                                coupled.get(f"{side}_sem_kg_per_s"), scale=1e3)  # fmt: skip
             rows.append([f"Air mass flow rate, coupled run, {side} (mean of "
-                         f"{int(coupled['samples']):,} monitor rows of the statistics window)",
-                         "g/s", value])  # fmt: skip
+                         f"{int(coupled['samples']):,} monitor rows of the statistics window, "
+                         "taken as independent)", "g/s", value])  # fmt: skip
     quasi = summary.get("quasi_steady_gas") or {}
     if quasi.get("updates"):
         rows.append(["Quasi-steady gas: updates / relaxation iterations", "–",
