@@ -18,13 +18,21 @@ def test_quickstart_estimate_matches_the_measured_run():
     assert cached.coupled_s == pytest.approx(127.0, rel=0.5)  # 162 s less ≈ 35 s compilation
 
 
-def test_paper_case_estimate_matches_the_measured_run():
-    """zhu2021_baseline: 82 min on a shared machine; gas 390 s idle to 989 s shared."""
-    case = load_case("zhu2021_baseline")
-    e = estimate_run_time(case, 55692)
-    assert e.coupling_steps == 30000
-    assert e.total_s == pytest.approx(82 * 60, rel=0.5)
-    assert 390 / 1.5 < e.gas_s < 989 * 1.5
+def test_paper_case_estimate_counts_its_coupling_steps():
+    """zhu2021_baseline: 1.5 ms in coupling steps of 10 DEM steps of 10 ns (100 ns)."""
+    e = estimate_run_time(load_case("zhu2021_baseline"), 55692)
+    assert e.coupling_steps == 15000
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "no measurement of the current paper setting: the 82 min of docs/performance.md were "
+    "measured with 50 ns pseudo-steady steps and the explicit gas; a run of the current setting "
+    "(100 ns quasi-steady steps, implicit gas) on a shared machine on 2026-12-22 took 349 s for "
+    "the gas and about 220 ms per coupling step, 2-5 times the estimate's 167 s and 47 ms"))
+def test_paper_case_estimate_matches_a_measured_run():
+    e = estimate_run_time(load_case("zhu2021_baseline"), 55692)
+    assert e.gas_s == pytest.approx(349.0, rel=0.5)
+    assert e.coupled_s / e.coupling_steps == pytest.approx(0.22, rel=0.5)
 
 
 def test_time_accurate_gas_costs_a_gas_step_per_cfl_step():
