@@ -29,13 +29,31 @@ def test_docs_and_case_files_cite_only_shipped_files(path):
             continue
         shipped = (ROOT / ref).is_file() or (ROOT / "docs" / ref).is_file()
         assert shipped, f"{path.name} cites {ref}, which does not exist"
-    for ref in re.findall(r"\b(examples/[\w.]+\.py)\b", text):
+    for ref in re.findall(r"\b((?:examples|benchmarks)/[\w.]+\.py)\b", text):
         assert (ROOT / ref).is_file(), f"{path.name} cites {ref}, which does not exist"
+    for ref in re.findall(r"\b(tests/[\w/]+(?:\.py)?)", text):
+        assert (ROOT / ref).exists(), f"{path.name} cites {ref}, which does not exist"
 
 
-def test_the_source_distribution_ships_docs_and_examples():
+@pytest.mark.parametrize("path", SRC, ids=lambda p: str(p.relative_to(ROOT / "src")))
+def test_docstrings_cite_only_shipped_files(path):
+    """The package's own docstrings and messages cite docs/physics.md, never the unshipped
+    specification, the design notes or the project's issue tracker."""
+    text = path.read_text(encoding="utf-8")
+    for name in UNSHIPPED:
+        assert name not in text, f"{path.name} cites {name}, which the package does not ship"
+    assert not re.search(r"\bissue \d", text), f"{path.name} cites an issue of the tracker"
+
+
+@pytest.mark.parametrize("path", DOCS + CASES, ids=lambda p: p.name)
+def test_docs_and_case_files_cite_no_tracker_issue(path):
+    assert not re.search(r"\bissue \d", path.read_text(encoding="utf-8")), path.name
+
+
+def test_the_source_distribution_ships_docs_examples_benchmarks_and_tests():
     manifest = (ROOT / "MANIFEST.in").read_text()
-    assert "graft docs" in manifest and "graft examples" in manifest
+    for folder in ("docs", "examples", "benchmarks", "tests"):  # all cited by the docs
+        assert f"graft {folder}" in manifest, folder
 
 
 def _physics_sections() -> set[str]:
@@ -51,7 +69,9 @@ def test_every_cited_section_of_physics_md_exists():
     physics = (ROOT / "docs" / "physics.md").read_text(encoding="utf-8")
     for path in SRC + DOCS + CASES:
         text = path.read_text(encoding="utf-8")
-        for match in re.finditer(r"physics\.md`{0,2},? §(\d+(?:\.\d+)?)( R\d)?", text):
+        for match in re.finditer(
+            r"physics\.md`{0,2},? (?:§|section )(\d+(?:\.\d+)?),?( R\d)?", text
+        ):
             number, ruling = match.group(1), match.group(2)
             assert number in sections, f"{path.name}: physics.md §{number} does not exist"
             if ruling:

@@ -233,16 +233,13 @@ def run_gas_only(
 
 
 def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
-    state = "NOT converged"
-    if s["converged"]:
-        state = f"converged ({s.get('convergence_criterion') or 'residual'} test)"
+    from aajet.study.progress import convergence_text
+
+    state = convergence_text(s, None if s.get("from_cache") else s["wall_time_s"])
     if s.get("from_cache"):
-        state += f", from the cache {s.get('cache_key', '')}"
-    print(
-        f"gas steady state {state} after {s['iterations']} iterations "
-        f"(residual {s['residual']:.2e}, imbalance {s['mass_flow_imbalance']:.2e}), "
-        f"{s['cells']:,} cells, {s['wall_time_s']:.1f} s"
-    )
+        state += f" (reused from the cache {s.get('cache_key', '')})"
+    print(f"gas steady state {state}; mass imbalance {s['mass_flow_imbalance']:.2e}, "
+          f"{s['cells']:,} cells")  # fmt: skip
     print(
         f"  air mass flow {s['air_mass_flow_rate'] * 1e3:.4f} g/s; exit Mach "
         f"{s['nozzle_exit_mach_mean']:.3f} (area mean), {s['nozzle_exit_mach_mass_mean']:.3f} "
@@ -250,6 +247,13 @@ def _print_gas_summary(s: dict[str, Any], out: Path) -> None:
         f"{s['nozzle_exit_pressure_mean'] / 1e3:.1f} kPa; max Mach {s['max_mach']:.2f}"
     )
     print(f"  results in {out}")
+
+
+def _coupled_flow_text(flow: dict[str, Any] | None) -> str:
+    """``', 0.0740 g/s in the coupled run (inlet, statistics window)'``, or '' without it."""
+    if not flow or not flow.get("samples") or flow.get("inlet_kg_per_s") is None:
+        return ""
+    return f", {flow['inlet_kg_per_s'] * 1e3:.4f} g/s in the coupled run (inlet, statistics window)"
 
 
 def _print_run_summary(s: dict[str, Any], out: Path) -> None:
@@ -265,11 +269,18 @@ def _print_run_summary(s: dict[str, Any], out: Path) -> None:
         + (f" ({total:.0f} s over {sessions} sessions)" if sessions and sessions > 1 else "")
         + f"; particles injected {s['particles_injected']}, in the domain "
         f"{s['particles_in_domain']}, exited {s['particles_exited']}; air mass flow "
-        f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s"
+        f"{s['air_mass_flow_rate'] * 1e3:.4f} g/s (steady gas)"
+        + _coupled_flow_text(s.get("coupled_air_mass_flow"))
     )
     for plane in ("exit_plane", "free_jet_plane"):
         p = s.get(plane)
         if not p:
+            continue
+        if not p.get("crossings"):
+            start = p.get("statistics_start_s")
+            after = f" after the statistics start t = {start * 1e3:.3g} ms" if start else ""
+            print(f"  {words(plane)}: no crossings{after}: its statistics are not evaluable "
+                  "(a longer run.end_time gives the particles time to reach it)")  # fmt: skip
             continue
         shares = ", ".join(with_error(f, e, scale=100.0) for f, e in
                            zip(p["region_shares"], p.get("region_shares_sem") or [None] * 3,

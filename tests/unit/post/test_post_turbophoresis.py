@@ -66,7 +66,8 @@ def test_u_prime_and_gstar_exact_on_a_quadratic_variance_profile():
     np.testing.assert_allclose(t.radial_velocity_mean, 2.5, rtol=1e-12)
     np.testing.assert_allclose(t.normalised_rms, np.sqrt(sigma2(b.centres)) / U_GC, rtol=1e-12)
     exact = -dsigma2_dr(b.centres) / U_GC**2  # G* = −d(σ/U)²/dr
-    np.testing.assert_allclose(t.gstar[1:-1], exact[1:-1], rtol=1e-9)
+    # atol: the exact G* crosses zero at one bin centre (2.8e-16 there, round-off of O(1) terms)
+    np.testing.assert_allclose(t.gstar[1:-1], exact[1:-1], rtol=1e-9, atol=1e-12)
     h = b.edges[1] - b.edges[0]
     c2 = -20.0 / R**2 / U_GC**2  # curvature of (σ/U)²: one-sided error ∓ c h at the ends
     assert t.gstar[0] == pytest.approx(exact[0] - c2 * h, rel=1e-9)
@@ -197,3 +198,15 @@ def test_zone_sign_within_two_standard_errors_is_not_evaluable():
         assert (value is None) == (not significant)
         if value is None:
             assert "within two standard errors" in t.zones.not_evaluable[name]
+
+
+def test_zone_statements_name_the_radii_of_the_nozzle():
+    """The report's G* statements give this nozzle's zone radii, not always the paper's."""
+    from aajet.post.turbophoresis import ZONE_FRACTIONS, zone_statements
+
+    paper = zone_statements(0.14e-3 * np.asarray(ZONE_FRACTIONS), 0.14e-3)
+    assert paper["middle_positive"] == "G* > 0 for 0.1–0.12 mm"
+    assert "scaled" not in paper["inner_small"]
+    wide = zone_statements(0.23e-3 * np.asarray(ZONE_FRACTIONS), 0.23e-3)
+    assert wide["outer_negative"] == "G* < 0 for 0.197–0.23 mm"
+    assert wide["inner_small"] == "G* small for r′ < 0.164 mm (the paper's zones scaled with R)"

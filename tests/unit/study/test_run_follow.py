@@ -32,6 +32,10 @@ def test_banner_comes_first_then_mesh_then_gas_then_the_monitor_lines(tiny_run):
     assert mesh < gas < first_row
     log = (tiny_run.out / "log.txt").read_text()
     assert f"aajet {__version__}: case quickstart" in log and "cells" in log
+    # 4 µs: no particle reached the planes; the final lines say so, not "not evaluable" x 6
+    assert any(line.startswith("  nozzle exit: no crossings after the statistics start "
+                               "t = 0.001 ms: its statistics are not evaluable")
+               for line in lines)  # fmt: skip
 
 
 def test_monitor_csv_has_a_row_per_output_interval_and_reads_back(tiny_run):
@@ -74,6 +78,13 @@ def test_summary_has_the_coupled_air_mass_flow_of_the_statistics_window(tiny_run
     outlet = rows["outlet_air_mass_flow_kg_per_s"][keep]
     assert flow["outlet_kg_per_s"] == pytest.approx(float(outlet.mean()), rel=1e-12)
     assert flow["inlet_kg_per_s"] == pytest.approx(tiny_run.summary["air_mass_flow_rate"], rel=0.1)
+    # the report and the final line give it beside the steady gas's (without particles)
+    report = (tiny_run.out / "report.md").read_text()
+    assert "| Air mass flow rate, coupled run, inlet (mean of 4 monitor rows" in report
+    assert "| Air mass flow rate (steady gas without particles, through the inlet) |" in report
+    assert "| Quasi-steady gas: updates / relaxation iterations |" in report
+    final = next(line for line in tiny_run.stdout.splitlines() if line.startswith("run "))
+    assert f"{flow['inlet_kg_per_s'] * 1e3:.4f} g/s in the coupled run" in final
 
 
 def test_gas_residual_column_is_the_quasi_steady_relaxation_ratio(tiny_run):
