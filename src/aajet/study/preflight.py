@@ -244,10 +244,10 @@ def _loading(case: Case) -> list[ConfigError]:
     if ratio <= particles.max_loading_ratio:
         return []
     top = format_quantity(float(f"{particles.max_loading_ratio * air:.3g}"), "g/s")
+    shown = f"{ratio:,.0f}" if ratio >= 100 else f"{ratio:.3g}"
     return [particles.error(
         "mass_flow_rate",
-        f"abrasive-to-air mass loading {ratio:,.0f} (air: about " if ratio >= 100 else
-        f"abrasive-to-air mass loading {ratio:.3g} (air: about "
+        f"abrasive-to-air mass loading {shown} (air: about "
         f"{format_quantity(float(f'{air:.3g}'), 'g/s')}, isentropic choked flow of the nozzle) "
         f"exceeds {particles.shown('max_loading_ratio')}",
         allowed=f"at most {top} at this operating point, or raise particles.max_loading_ratio "

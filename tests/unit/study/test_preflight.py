@@ -43,6 +43,15 @@ def test_loading_limit_is_the_ratio_to_the_choked_air_flow():
     assert not [e for e in raised if e.key == "particles.mass_flow_rate"]
 
 
+@pytest.mark.parametrize(("rate", "shown"), [("2 g/s", "19.6"), ("1000 g/s", "9,810")])
+def test_loading_refusal_names_the_air_flow_and_the_limit(rate, shown):
+    """The whole reason, for a ratio below and above 100 (the latter once lost its tail)."""
+    (error,) = problems([f'particles.mass_flow_rate="{rate}"'])
+    assert error.reason.startswith(f"abrasive-to-air mass loading {shown} (air: about ")
+    assert "g/s, isentropic choked flow of the nozzle) exceeds" in error.reason
+    assert "max_loading_ratio" in error.reason
+
+
 def test_cfl_estimate_by_hand():
     case = load_case(None)
     c0 = math.sqrt(1.4 * 287.05 * 293.15)
