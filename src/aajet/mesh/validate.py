@@ -14,6 +14,10 @@ Checks, each with the threshold of OpenFOAM's ``checkMesh`` where one exists:
 * every face area and cell volume positive and finite;
 * closedness |Σ_f ±S_f| / Σ_f |S_f| below :data:`aajet.mesh.quality.CLOSEDNESS_THRESHOLD`
   in every cell (the faces of a cell enclose it, with outward orientation);
+* every face pyramid (apex at the cell centre, base a face of the cell) of positive volume,
+  S_f · (C_f − C_P) > 0 for the owner P and S_f · (C_N − C_f) > 0 for the neighbour N: a
+  tangled or inverted cell (a point moved through a face) can keep a positive total volume
+  and a zero closedness, and fails only this check (checkMesh's "face pyramids");
 * at least one inlet patch and one outlet or opening patch (a through-flow needs both).
 """
 
@@ -81,6 +85,7 @@ def mesh_problems(mesh: Mesh) -> list[str]:
             f"{negative.size} cell(s) with zero or negative volume (cells {_examples(negative)})"
         )
     problems += _closedness(mesh)
+    problems += _face_pyramids(mesh)
     types = {p.type for p in mesh.patches if p.size > 0}
     if "inlet" not in types:
         problems.append(
@@ -108,4 +113,21 @@ def _closedness(mesh: Mesh) -> list[str]:
     return [
         f"{open_cells.size} cell(s) not closed (cells {_examples(open_cells)}; closedness up to "
         f"{worst:.3g} > {CLOSEDNESS_THRESHOLD:g}): faces missing, duplicated or wrongly oriented"
+    ]
+
+
+def _face_pyramids(mesh: Mesh) -> list[str]:
+    ni = mesh.n_internal_faces
+    area, centre, cells = mesh.face_area_vectors, mesh.face_centres, mesh.cell_centres
+    owner = np.einsum("ij,ij->i", area, centre - cells[mesh.owner])
+    neighbour = np.einsum("ij,ij->i", area[:ni], cells[mesh.neighbour] - centre[:ni])
+    bad = np.zeros(mesh.n_cells, dtype=bool)
+    bad[mesh.owner[~(owner > 0.0)]] = True
+    bad[mesh.neighbour[~(neighbour > 0.0)]] = True
+    tangled = np.flatnonzero(bad)
+    if not tangled.size:
+        return []
+    return [
+        f"{tangled.size} cell(s) tangled or inverted (cells {_examples(tangled)}): a face "
+        "pyramid from the cell centre of zero or negative volume (checkMesh: face pyramids)"
     ]

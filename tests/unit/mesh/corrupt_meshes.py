@@ -168,6 +168,22 @@ def _of_flipped_face(root: Path) -> Path:
     return folder
 
 
+def _of_tangled_cell(root: Path) -> Path:
+    """The centre point moved 3.5 cells along z: its cells tangle, closed and of positive volume."""
+    folder = _of_copy(root, "tangled_cell")
+    points = good_box().points
+    index = int(np.argmin(np.linalg.norm(points - [0.0, 0.0, 0.5e-3], axis=1)))
+    x, y, z = (float(v) for v in points[index])
+
+    def move(text: str) -> str:
+        head, lines, tail = _list_body(text)
+        lines[index] = f"({x!r} {y!r} {z + 0.35e-3!r})"
+        return head + "\n".join(lines) + tail
+
+    _edit(_poly(folder) / "points", move)
+    return folder
+
+
 def _of_bad_point_index(root: Path) -> Path:
     folder = _of_copy(root, "bad_point_index")
 
@@ -232,6 +248,7 @@ CORRUPT: dict[str, tuple[str, Callable[[Path], Path], str]] = {
     "openfoam owner out of range": ("openfoam", _of_owner_out_of_range, "cell"),
     "openfoam unused cell index": ("openfoam", _of_unused_cell, "cell"),
     "openfoam flipped face": ("openfoam", _of_flipped_face, "not closed"),
+    "openfoam tangled cell": ("openfoam", _of_tangled_cell, "tangled or inverted"),
     "openfoam face point out of range": ("openfoam", _of_bad_point_index, "point"),
     "openfoam boundary nFaces wrong": ("openfoam", _of_boundary_mismatch, "faces"),
     "openfoam no inlet patch": ("openfoam", _of_no_inlet, "no inlet patch"),

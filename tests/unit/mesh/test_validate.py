@@ -34,3 +34,24 @@ def test_each_corrupt_mesh_is_refused_by_the_reader_or_the_validation(tmp_path, 
     problems = mesh_problems(mesh)
     assert problems, f"{name}: read and validated without a problem"
     assert any(words in p for p in problems), problems
+
+
+def test_a_tangled_cell_is_caught_only_by_the_face_pyramids(tmp_path):
+    """Closed and of positive volume, yet inside out: the pyramid check is what refuses it."""
+    _, path = make("openfoam tangled cell", tmp_path)
+    mesh = read_openfoam(path)
+    assert mesh.cell_volumes.min() > 0.0
+    (problem,) = mesh_problems(mesh)
+    assert problem.startswith("4 cell(s) tangled or inverted"), problem
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [[], ["mesh.generator=converging_nozzle", 'mesh.inlet_diameter="0.5 mm"']],
+    ids=["cylindrical", "converging"],
+)
+def test_built_in_meshes_pass_every_check(overrides):
+    from aajet.config import load_case
+    from aajet.mesh import build_mesh
+
+    assert mesh_problems(build_mesh(load_case(None, overrides).mesh)) == []
