@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import TextIO
 
 from aajet.config import Case, ConfigError, load_case
@@ -50,6 +51,21 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
     return value
+
+
+def folder_argument(text: str) -> str:
+    """An ``argparse`` type: a folder path, not empty and not naming an existing file.
+
+    An empty text (``--out "$DIR"`` with ``DIR`` unset) would silently mean the default or the
+    working directory; an existing file would fail only when the first output is written.
+    """
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a folder path, got an empty text")
+    if Path(text).exists() and not Path(text).is_dir():
+        raise argparse.ArgumentTypeError(
+            f"{text!r} exists and is not a folder; allowed: a folder (created if missing)"
+        )
+    return text
 
 
 def _looks_like_unit(text: str) -> bool:

@@ -16,6 +16,7 @@ from aajet.cli import EXIT_INVALID_INPUT, EXIT_OK
 from aajet.cli._case import (
     add_case_arguments,
     case_label,
+    folder_argument,
     print_config_error,
     with_unquoted_hint,
 )
@@ -33,7 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_case_arguments(parser)
     parser.add_argument(
-        "--gas-cache", metavar="DIR", default=None,
+        "--gas-cache", metavar="DIR", type=folder_argument, default=None,
         help="gas cache to look in for the estimate (default: <output folder>/../.gas_cache)",
     )  # fmt: skip
     parser.set_defaults(func=run)

@@ -17,7 +17,13 @@ from pathlib import Path
 from typing import Any
 
 from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
-from aajet.cli._case import add_case_arguments, case_from_args, case_label, print_config_error
+from aajet.cli._case import (
+    add_case_arguments,
+    case_from_args,
+    case_label,
+    folder_argument,
+    print_config_error,
+)
 from aajet.config import ConfigError
 from aajet.mesh.core import Mesh
 from aajet.mesh.factory import build_mesh
@@ -38,8 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_case_arguments(parser)
     parser.add_argument(
-        "--out", metavar="DIR", default=None, help="output folder (default: results/<case>/mesh)"
-    )
+        "--out", metavar="DIR", type=folder_argument, default=None,
+        help="output folder (default: results/<case>/mesh)",
+    )  # fmt: skip
     parser.add_argument(
         "--format", choices=FORMATS, default="vtu", help="file format to write (default: vtu)"
     )

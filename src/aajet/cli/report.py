@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
+from aajet.cli._case import folder_argument
 from aajet.config import ConfigError
 
 
@@ -32,7 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders of `aajet run`")
     parser.add_argument(
-        "--out", metavar="DIR", default=None,
+        "--out", metavar="DIR", type=folder_argument, default=None,
         help="output folder (default: <parent of the first RUN_DIR>/comparison)",
     )  # fmt: skip
     parser.add_argument(

@@ -55,6 +55,7 @@ from aajet.cli._case import (
     add_case_arguments,
     case_from_args,
     case_label,
+    folder_argument,
     positive_int,
     print_config_error,
 )
@@ -80,15 +81,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--gas-only", action="store_true", help="solve the gas flow only, to its steady state"
     )
     parser.add_argument(
-        "--out", metavar="DIR", default=None, help="output folder (default: results/<case>)"
-    )
+        "--out", metavar="DIR", type=folder_argument, default=None,
+        help="output folder (default: results/<case>)",
+    )  # fmt: skip
     parser.add_argument(
         "--max-iterations", type=positive_int, default=None, metavar="N",
         help="iteration limit of the steady gas solve, at least 1 (default: "
         "gas.implicit_max_iterations, or gas.steady_max_iterations with the explicit solver)",
     )  # fmt: skip
     parser.add_argument(
-        "--gas-cache", metavar="DIR", default=None,
+        "--gas-cache", metavar="DIR", type=folder_argument, default=None,
         help="cache of steady gas states (default: <DIR>/../.gas_cache)",
     )  # fmt: skip
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -101,7 +103,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="delete the checkpoints of an earlier run in DIR and start again from t = 0",
     )  # fmt: skip
     parser.add_argument(
-        "--from", dest="from_run", metavar="RUN_DIR", default=None,
+        "--from", dest="from_run", metavar="RUN_DIR", type=folder_argument, default=None,
         help="start at t = 0 from the final state (gas and particles) of the run in RUN_DIR "
         "(same mesh and gas settings)",
     )  # fmt: skip
@@ -121,7 +123,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"aajet run: --from starts a new coupled run; not with {other}", file=sys.stderr)
         return EXIT_INVALID_INPUT
     try:
-        _check_folder_option("--gas-cache", args.gas_cache)
         if args.gas_only:
             summary = run_gas_only(
                 case, out, args.max_iterations, progress=progress, resume=args.resume,
@@ -159,14 +160,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"aajet run: {error}", file=sys.stderr)
         return EXIT_FAILURE
     return EXIT_OK
-
-
-def _check_folder_option(option: str, value: str | None) -> None:
-    if value is not None and Path(value).exists() and not Path(value).is_dir():
-        raise ConfigError(
-            "exists and is not a folder", key=option, value=value,
-            allowed="a folder (created if missing), not an existing file",
-        )  # fmt: skip
 
 
 class _Printer:

@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from aajet.cli import EXIT_FAILURE, EXIT_INVALID_INPUT, EXIT_OK
-from aajet.cli._case import print_config_error
+from aajet.cli._case import folder_argument, print_config_error
 from aajet.config import ConfigError
 
 
@@ -58,6 +58,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--output",
         metavar="DIR",
+        type=folder_argument,
         default=None,
         help="results folder of the sweep (default: sweep.output of the file)",
     )

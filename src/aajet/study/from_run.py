@@ -35,7 +35,7 @@ from aajet.config import Case
 from aajet.config.identity import gas_state_key
 from aajet.config.loader import case_from_dict
 from aajet.io.checkpoint import CheckpointError
-from aajet.study.checkpointing import checkpoint_manager
+from aajet.study.checkpointing import CHECKPOINT_FOLDER, checkpoint_manager
 
 logger = logging.getLogger(__name__)
 
@@ -95,13 +95,16 @@ def read_initial_state(run_dir: str | Path, case: Case) -> InitialState:
         (the message names the differing keys).
     """
     run_dir = Path(run_dir)
-    manager = checkpoint_manager(run_dir, keep_last=1)
-    path = manager.latest_valid() if manager.directory.is_dir() else None
-    if path is None:
-        raise CheckpointError(
-            f"{run_dir}: no valid checkpoint in {manager.directory} to start from (--from "
-            "needs the folder of an `aajet run` whose checkpoints were kept)"
-        )
+    need = "--from needs the folder of an `aajet run` whose checkpoints were kept"
+    if not run_dir.is_dir():
+        what = "not a folder" if run_dir.exists() else "no such folder"
+        raise CheckpointError(f"{run_dir}: {what} ({need})")
+    folder = run_dir / CHECKPOINT_FOLDER
+    # a manager only over an existing folder: it would create one in the source run
+    manager = checkpoint_manager(run_dir, keep_last=1) if folder.is_dir() else None
+    path = manager.latest_valid() if manager is not None else None
+    if manager is None or path is None:
+        raise CheckpointError(f"{run_dir}: no valid checkpoint in {folder} to start from ({need})")
     data = manager.read(path)
     source = case_from_dict(tomllib.loads(str(data["case_toml"])))
     if gas_state_key(source) != gas_state_key(case):

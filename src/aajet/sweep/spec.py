@@ -295,11 +295,19 @@ def sweep_from_dict(
         for key, values in checked.items()
     }
     fixed = {key: resolve_path_value(specs[key], v, base_dir) for key, v in fixed.items()}
-    out = (
-        Path(output)
-        if output is not None
-        else Path(settings.get("output", f"results/sweeps/{name}"))
-    )
+    out_key = "--output" if output is not None else "sweep.output"
+    out_text = str(output) if output is not None else str(settings.get("output", ""))
+    out = Path(out_text) if out_text.strip() else Path(f"results/sweeps/{name}")
+    if (output is not None or "output" in settings) and not out_text.strip():
+        errors.append(ConfigError("empty", key=out_key, value=out_text,
+                                  allowed="a folder path (created if missing)"))  # fmt: skip
+    elif out.exists() and not out.is_dir():
+        errors.append(ConfigError(
+            "exists and is not a folder", key=out_key, value=out_text,
+            allowed="a folder (created if missing), not an existing file",
+        ))  # fmt: skip
+    if errors:
+        raise ConfigError.combine(errors)
     cases, errors = _build_cases(name, base, out, _combinations(checked, mode), fixed)
     if errors:
         raise ConfigError.combine(errors)

@@ -202,6 +202,9 @@ ROWS: list[Row] = [
      "mesh.path", "/no/such/mesh.msh", None),
     # --- command-line options
     ("unknown option", ["--bogus"], "--bogus", "--bogus", None),
+    ("--gas-cache names an existing file", ["--gas-cache", "{case}"],
+     "--gas-cache", "case.toml", "[gas]\ncfl = 0.5\n"),
+    ("--gas-cache empty", ["--gas-cache", ""], "--gas-cache", "empty text", None),
 ]
 
 #: Rows only ``aajet run`` has (its own options).
@@ -212,12 +215,38 @@ RUN_ROWS: list[Row] = [
      "--max-iterations", "many", None),
     ("--out names an existing file", ["--out", "{case}"],
      "--out", "case.toml", "[gas]\ncfl = 0.5\n"),
-    ("--gas-cache names an existing file", ["--out", "{tmp}/o", "--gas-cache", "{case}"],
-     "--gas-cache", "case.toml", "[gas]\ncfl = 0.5\n"),
+    ("--out empty", ["--out", ""], "--out", "empty text", None),
+    ("--from names an existing file", ["--out", "{tmp}/o", "--from", "{case}"],
+     "--from", "case.toml", "[gas]\ncfl = 0.5\n"),
+    ("--from a folder that does not exist", ["--out", "{tmp}/o", "--from", "{tmp}/nope"],
+     "--from", "{tmp}/nope: no such folder", None),
+    ("--from a folder that holds no run", ["--out", "{tmp}/o", "--from", "{tmp}"],
+     "--from", "no valid checkpoint in {tmp}/checkpoints", None),
     ("--resume with --overwrite", ["--out", "{tmp}/o", "--resume", "--overwrite"],
      "--overwrite", "--resume", None),
     ("--resume without a checkpoint", ["--out", "{tmp}/o", "--resume"],
      "resume", "no valid checkpoint", None),
+]
+
+#: Rows of the other commands' options: (id, the whole argv, key, value, case-file text).
+OTHER_ROWS: list[Row] = [
+    ("sweep --workers 0", ["sweep", "quickstart_operating_grid", "--workers", "0"],
+     "--workers", "0", None),
+    ("sweep --workers -3", ["sweep", "quickstart_operating_grid", "--workers", "-3"],
+     "--workers", "-3", None),
+    ("sweep --output names an existing file",
+     ["sweep", "quickstart_operating_grid", "--output", "{case}"],
+     "--output", "case.toml", "[gas]\ncfl = 0.5\n"),
+    ("sweep --output empty", ["sweep", "quickstart_operating_grid", "--output", ""],
+     "--output", "empty text", None),
+    ("sweep.output names an existing file", ["sweep", "{case}"], "sweep.output", "case.toml",
+     '[sweep]\nbase = "quickstart"\noutput = "case.toml"\n'
+     '[parameters]\n"gas.cfl" = [0.5, 0.6]\n'),
+    ("no such sweep", ["sweep", "{tmp}/nope.toml"], "SWEEP", "nope.toml", None),
+    ("mesh --out names an existing file", ["mesh", "--out", "{case}"],
+     "--out", "case.toml", "[gas]\ncfl = 0.5\n"),
+    ("report --out names an existing file", ["report", "{tmp}", "--out", "{case}"],
+     "--out", "case.toml", "[gas]\ncfl = 0.5\n"),
 ]
 
 # fmt: on
@@ -281,6 +310,26 @@ def test_run_refuses_before_any_work(tmp_path, capsys, no_work, args, key, value
     assert not out.exists()
 
 
+@pytest.mark.parametrize(("args", "key", "value", "text"), [r[1:] for r in OTHER_ROWS],
+                         ids=[r[0] for r in OTHER_ROWS])  # fmt: skip
+def test_other_commands_refuse_bad_options(tmp_path, monkeypatch, capsys, args, key, value,
+                                           text):  # fmt: skip
+    monkeypatch.chdir(tmp_path)  # a relative sweep.output or results/ would land here
+    argv = _argv(args, tmp_path, text)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    _refused(capsys, argv, key, value, tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # nothing written
+
+
+def test_from_leaves_the_source_folder_untouched(tmp_path, capsys, no_work):
+    """A --from folder that holds no run is refused without creating checkpoints/ in it."""
+    source = tmp_path / "source"
+    source.mkdir()
+    argv = ["run", "--no-progress", "--out", str(tmp_path / "o"), "--from", str(source)]
+    _refused(capsys, argv, "--from", "no valid checkpoint", tmp_path)
+    assert list(source.iterdir()) == []
+
+
 @pytest.mark.parametrize("name", MESH_ROWS)
 def test_corrupt_imported_mesh_is_refused_by_check_and_run(tmp_path, capsys, no_work, name):
     generator, path = corrupt_meshes.make(name, tmp_path / "mesh")
@@ -333,6 +382,7 @@ def test_the_probe_counts():
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "config"))
     from test_config_bad_cases import BAD_CASES
 
-    total = len(ROWS) + len(RUN_ROWS) + len(MESH_ROWS) + 1 + len(BAD_CASES)  # +1: the sweep
+    total = len(ROWS) + len(RUN_ROWS) + len(OTHER_ROWS) + len(MESH_ROWS) + 1 + len(BAD_CASES)
+    # +1: the sweep with a bad case
     assert len(ROWS) >= 90 and len(MESH_ROWS) >= 10
     assert total >= 140, total

@@ -60,7 +60,7 @@ def test_from_run_refuses_other_mesh_settings_naming_the_key(tiny_run, tmp_path,
     assert "cannot start from that run" in err and "mesh.cell_size" in err
     code, _ = run_cli(["run", "--out", str(tmp_path / "y"), "--from", str(tmp_path / "none"),
                        "--no-progress", *TINY])  # fmt: skip
-    assert code == 2 and "no valid checkpoint" in capsys.readouterr().err
+    assert code == 2 and "no such folder" in capsys.readouterr().err
     code, _ = run_cli(["run", "--out", str(tmp_path / "z"), "--from", str(tiny_run.out),
                        "--resume", *TINY])  # fmt: skip
     assert code == 2 and "not with --resume" in capsys.readouterr().err
