@@ -9,8 +9,9 @@ HDF5 ignores bytes after the end of its data, so the file stays an ordinary HDF5
 tools. On reading, the whole file is read and the trailer checked before the HDF5 library sees a
 byte (:func:`open_verified`): any changed, missing or added byte is refused in the time it takes
 to hash the file, and a damaged file can never make the library loop. A file without trailer
-(written by an earlier aajet) is first opened and checked in a child process that is stopped
-after :func:`legacy_parse_timeout` seconds.
+that is shorter than the size its HDF5 superblock records (a truncated one) is refused at once;
+any other (written by an earlier aajet) is first opened and checked in a child process that is
+stopped after :func:`legacy_parse_timeout` seconds.
 """
 
 from __future__ import annotations
@@ -81,6 +82,29 @@ def verified_body(path: Path, data: bytes) -> bytes | None:
     return body
 
 
+#: HDF5 file signature, at offset 0 of the files aajet writes (no user block).
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+#: Offset of the end-of-file address in the superblock, by superblock version (8-byte offsets).
+_EOF_OFFSET = {0: 40, 1: 44, 2: 28, 3: 28}
+
+
+def hdf5_end(data: bytes) -> int | None:
+    """The file size an HDF5 file's superblock records (its end-of-file address), or None.
+
+    Read from the fixed layout of the superblock at offset 0 (versions 0 to 3, 8-byte
+    addresses, as h5py writes them), without the HDF5 library; None for anything else.
+    """
+    if len(data) < 64 or not data.startswith(HDF5_SIGNATURE):
+        return None
+    version = data[8]
+    size_of_offsets = data[13] if version < 2 else data[9]
+    if version not in _EOF_OFFSET or size_of_offsets != 8:
+        return None
+    start = _EOF_OFFSET[version]
+    return int.from_bytes(data[start : start + 8], "little")
+
+
 def legacy_parse_timeout(size: int) -> float:
     """Seconds allowed to a child process that opens and checks a checkpoint without trailer.
 
@@ -147,6 +171,12 @@ def open_verified(path: Path, required: Sequence[str], verify: bool) -> Iterator
         raise CheckpointError(f"checkpoint {path} cannot be read: {err.strerror}") from err
     body = verified_body(path, data)
     if body is None:
+        end = hdf5_end(data)
+        if end is not None and end > len(data):  # cut short: refused without parsing
+            raise CheckpointError(
+                f"checkpoint {path} is unreadable or corrupt: truncated ({len(data)} bytes; "
+                f"its HDF5 superblock records {end})"
+            )
         if not _PARSE_IN_PROCESS:
             _check_legacy(path, required, verify)
         source: Any = path

@@ -147,6 +147,41 @@ def test_checkpoint_without_trailer_and_a_metadata_flip_never_hangs(tmp_path, of
     assert time.perf_counter() - start < bound
 
 
+@pytest.mark.parametrize("libver", ["earliest", "v108", "latest"])
+def test_the_hdf5_end_is_read_from_the_superblock(tmp_path, libver):
+    """Superblock versions 0, 2 and 3: the recorded end-of-file address is the file size."""
+    path = tmp_path / "f.h5"
+    with h5py.File(path, "w", libver=libver) as f:
+        f["x"] = np.arange(1000.0)
+    data = path.read_bytes()
+    assert checkpoint_file.hdf5_end(data) == len(data)
+    assert checkpoint_file.hdf5_end(b"not an HDF5 file" * 8) is None
+
+
+@pytest.mark.parametrize("trailer", [True, False], ids=["with trailer", "without trailer"])
+def test_a_truncated_checkpoint_is_refused_without_parsing(tmp_path, caplog, monkeypatch,
+                                                           trailer):  # fmt: skip
+    """Cut short (its trailer gone, or a file without one): refused from the superblock's
+    recorded size, without the child process that parses files without trailer."""
+    manager, older, newest = _two_checkpoints(tmp_path)
+    if not trailer:
+        _legacy(newest)
+    with open(newest, "r+b") as fh:
+        fh.truncate(newest.stat().st_size // 2)
+    checkpoint_file._LEGACY_CHECKED.clear()
+
+    def no_child(*args, **kwargs):
+        raise AssertionError("a child process parsed a truncated file")
+
+    monkeypatch.setattr(checkpoint_file.subprocess, "run", no_child)
+    start = time.perf_counter()
+    with pytest.raises(CheckpointError, match="truncated"):
+        manager.validate(newest)
+    assert time.perf_counter() - start < 1.0
+    monkeypatch.undo()
+    assert "truncated" in _falls_back(manager, older, newest, caplog)
+
+
 def test_disk_full_during_the_write_names_the_file_and_keeps_the_earlier(tmp_path, monkeypatch):
     manager, older, newest = _two_checkpoints(tmp_path)
     real = checkpoint_file._write
