@@ -269,8 +269,9 @@ class CheckpointManager:
         if free is not None and free < len(data) + FREE_SPACE_MARGIN:
             raise CheckpointWriteError(
                 errno.ENOSPC,
-                f"No space left on device ({free / 1e6:.1f} MB free, the checkpoint needs "
-                f"{len(data) / 1e6:.1f} MB)",
+                f"too little free space ({free / 1e6:.1f} MB free, less than the checkpoint's "
+                f"{len(data) / 1e6:.1f} MB plus the {FREE_SPACE_MARGIN / 1e6:.0f} MB kept free "
+                "for log.txt, the summary and the other outputs)",
                 str(final),
             )
         tmp: Path | None = None

@@ -210,8 +210,12 @@ def test_too_little_free_space_is_refused_before_writing(tmp_path, monkeypatch):
     usage = type("Usage", (), {"free": 1000})
 
     monkeypatch.setattr(checkpoint.shutil, "disk_usage", lambda path: usage)
-    with pytest.raises(CheckpointWriteError, match="MB free, the checkpoint needs"):
+    with pytest.raises(CheckpointWriteError) as info:
         manager.write(STATE, 3e-6, 3)
+    message = str(info.value)
+    assert "too little free space (0.0 MB free, less than the checkpoint's" in message
+    assert "plus the 16 MB kept free for log.txt, the summary and the other outputs" in message
+    assert "the disk is full or nearly full" in message and "earlier checkpoints are kept" in message
     assert not list(tmp_path.glob(".*.tmp"))
     assert manager.latest_valid() == newest
 

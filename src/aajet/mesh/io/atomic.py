@@ -27,7 +27,7 @@ class OutputWriteError(OSError):
     def __str__(self) -> str:
         cause = self.strerror or "write failed"
         if self.errno in (errno.ENOSPC, errno.EDQUOT):
-            cause += " (the disk is full: free space, then run again or resume)"
+            cause += " (the disk is full or nearly full: free space, then run again or resume)"
         return f"cannot write {self.filename}: {cause}"
 
 
