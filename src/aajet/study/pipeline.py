@@ -60,7 +60,7 @@ from aajet.study.kernels import compile_gas_kernels
 from aajet.study.monitor import Reporter, RunMonitor, RunSessions
 from aajet.study.preflight import preflight
 from aajet.study.progress import CoupledProgress
-from aajet.study.results import write_results, write_stage_summary
+from aajet.study.results import supersede_summary, write_results, write_stage_summary
 from aajet.study.steady_checkpoints import steady_gas_checkpointed
 from aajet.study.threads import numba_threads
 
@@ -390,6 +390,7 @@ def run_case(
             reporter(event, data)
 
     try:
+        supersede_summary(out, sessions.current["started"])  # completed only at this one's end
         restart_at = float(restart["clock"]["time"]) if restart is not None else None
         banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial,
                             gas_resumed=resume and restart is None)  # fmt: skip

@@ -228,3 +228,42 @@ def write_stage_summary(out: Path, case: Case, status: str, stage: str, message:
         "run": {"case": case.case.name, "status": status, "stage": stage},
     }
     return write_json(Path(out) / "statistics" / "summary.json", summary)
+
+
+def supersede_summary(out: Path, started: str) -> bool:
+    """Mark a completed ``statistics/summary.json`` of an earlier session as superseded.
+
+    A new session in the folder (a resume that extends a completed run, a run again from t = 0
+    into it) writes its own summary only at its end; until then the earlier one must not say
+    ``completed``, or a kill or a fault in the new session would leave a run that looks
+    finished. Its status becomes ``incomplete`` (so a sweep re-run resumes the case, and
+    ``aajet report`` notes it) and a message says why; the statistics are left as they were.
+
+    Parameters
+    ----------
+    out : the run folder.
+    started : when the new session started (ISO date), for the message.
+
+    Returns
+    -------
+    bool
+        True if a summary was marked.
+    """
+    import json
+
+    path = Path(out) / "statistics" / "summary.json"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    if not isinstance(summary, dict) or summary.get("status", "completed") != "completed":
+        return False
+    message = (f"a new session of this run started on {started} and has not completed; these "
+               "are the results of the earlier session")  # fmt: skip
+    summary["status"] = "incomplete"
+    summary["message"] = message
+    if isinstance(summary.get("run"), dict):
+        summary["run"]["status"] = "incomplete"
+    write_summary_json(path, summary)
+    logger.info("statistics/summary.json of the earlier session marked incomplete")
+    return True

@@ -243,6 +243,35 @@ def test_resume_of_a_finished_run_changes_nothing(reference):
     assert read_pvd(out / "particles.pvd") == read_pvd(reference["out"] / "particles.pvd")
 
 
+def test_a_session_that_extends_a_completed_run_and_dies_leaves_it_not_completed(reference):
+    """The completed run resumed with a later end time, and the new session stopped by an
+    error no handler expects (as a kill would stop it): summary.json no longer says
+    "completed" (a sweep would take the case for finished); a resume completes it."""
+    import json
+    import shutil
+
+    out = reference["root"] / "extended"
+    shutil.copytree(reference["out"], out)
+    summary = out / "statistics" / "summary.json"
+    assert json.loads(summary.read_text())["status"] == "completed"
+    longer = [o if not o.startswith("run.end_time") else 'run.end_time="5 us"' for o in OVERRIDES]
+    case, cache = load_case(None, longer), reference["root"] / "cache"
+
+    def die(sim):
+        if sim.step_count == 220:
+            raise MemoryError("killed")
+
+    with pytest.raises(MemoryError):
+        run_case(case, out, cache, max_gas_iterations=60, resume=True, checks=[die])
+    left = json.loads(summary.read_text())
+    assert left["status"] == "incomplete" and left["run"]["status"] == "incomplete"
+    assert "a new session of this run started on" in left["message"]
+    assert left["simulated_time_s"] == reference["summary"]["simulated_time_s"]  # kept
+    done = run_case(case, out, cache, max_gas_iterations=60, resume=True)
+    assert done["status"] == "completed" and "message" not in done
+    assert json.loads(summary.read_text())["simulated_time_s"] == pytest.approx(5e-6)
+
+
 def test_sigkill_at_random_moments_always_resumes(reference):
     """``aajet run`` killed (SIGKILL) at random moments, 5 times, each time continued with
     ``--resume`` when a checkpoint exists: every checkpoint file present is valid (atomic
