@@ -560,10 +560,17 @@ def run_case(
                 error.note = f"{error.note}; {step_note}" if error.note else step_note
             raise error
         return summary
+    except OSError as exc:  # an output not written (a full disk): the reason in log.txt too
+        logger.error("run stopped: %s", exc)
+        raise
     finally:
         if progress_bar is not None:
             progress_bar.close()
         guards.close()
-        if sessions.current["status"] == "running":  # stopped by an exception
-            sessions.update(status="stopped by an error")
-        detach_log_file(handler)
+        try:
+            if sessions.current["status"] == "running":  # stopped by an exception
+                sessions.update(status="stopped by an error")
+        except OSError as exc:  # the disk still full: keep the first error, not this one
+            logger.error("statistics/sessions.json not updated: %s", exc)
+        finally:
+            detach_log_file(handler)

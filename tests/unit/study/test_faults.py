@@ -136,6 +136,44 @@ def test_disk_full_while_the_figures_are_written(tmp_path, cache, monkeypatch, c
     assert (out / "figures" / "axial_velocity_drag.png").stat().st_size > 1000
 
 
+def test_a_full_disk_that_fails_sessions_json_too_keeps_the_first_error(
+    tmp_path, cache, monkeypatch, capsys
+):
+    """The figure write fails, then (the disk still full) so does the final sessions.json
+    update: the message names the figure, not sessions.json, the reason is in log.txt, and
+    the run's log handler is detached (a sweep worker would write later runs into it)."""
+    import logging
+
+    from matplotlib.figure import Figure
+
+    from aajet.io.log_file import RunLogHandler
+    from aajet.study import monitor
+
+    out = tmp_path / "run"
+    real_write = monitor.atomic_write_text
+    full = {"on": False}
+
+    def savefig(self, fh, *args, **kwargs):
+        full["on"] = True
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    def write_text(path, text):
+        if full["on"]:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_write(path, text)
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    monkeypatch.setattr(monitor, "atomic_write_text", write_text)
+    assert main(cli_args(out, cache)) == 1
+    err = capsys.readouterr().err
+    assert "figures/axial_velocity_drag.png" in err and "sessions.json" not in err
+    log = assert_log_intact(out)
+    assert "run stopped: cannot write" in log and "axial_velocity_drag.png" in log
+    assert "statistics/sessions.json not updated" in log
+    handlers = logging.getLogger("aajet").handlers
+    assert not [h for h in handlers if isinstance(h, RunLogHandler)]
+
+
 def _truncate(path):
     with open(path, "r+b") as fh:
         fh.truncate(path.stat().st_size // 2)
