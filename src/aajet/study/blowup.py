@@ -91,7 +91,8 @@ def fixed_step_note(case: Any, gas: Any) -> str:
     case : aajet.config.Case
         The case (``run.gas_time_step``, ``coupling.gas_stepping``, ``gas.cfl``).
     gas : aajet.gas.GasModel
-        The gas at the start of the coupled run.
+        The gas of the run; after a failure it holds the last good state, whose stability
+        limit is given (it may differ from the limit at the start of the coupled run).
 
     Returns
     -------
@@ -105,6 +106,6 @@ def fixed_step_note(case: Any, gas: Any) -> str:
     limit = float(gas.stable_time_step())
     if not fixed > limit:
         return ""
-    return (f"run.gas_time_step = {fixed:.3g} s is fixed and above the gas stability limit at "
-            f"the start ({limit:.3g} s at gas.cfl = {case.gas.cfl:g}): use \"auto\" or a "
-            "smaller step")  # fmt: skip
+    return (f"run.gas_time_step = {fixed:.3g} s is fixed and above the gas stability limit "
+            f"({limit:.3g} s at gas.cfl = {case.gas.cfl:g} in the last good state): use "
+            '"auto" or a smaller step')  # fmt: skip
