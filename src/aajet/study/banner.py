@@ -69,6 +69,7 @@ def run_banner(
     resumed_from: float | None = None,
     from_run: Any = None,
     gas_resumed: bool = False,
+    max_iterations: int | None = None,
 ) -> RunBanner:
     """The banner of a run of ``case`` into ``out``.
 
@@ -86,6 +87,9 @@ def run_banner(
     gas_resumed : bool
         A resume of a run stopped in its steady gas solve: the solve continues from its own
         checkpoints (:mod:`aajet.study.steady_checkpoints`) unless the cache now holds it.
+    max_iterations : int, optional
+        The iteration limit of the steady gas solve given by the caller (``--max-iterations``);
+        by default the case's.
     """
     from aajet.study.gas_stage import gas_cache_key, gas_ready
 
@@ -98,7 +102,9 @@ def run_banner(
                   f"t = {from_run.time * 1e3:.4g} ms), with its particles")  # fmt: skip
     else:
         hit = bool(gas_cache is not None and gas_ready(case, Path(gas_cache)))
-        limit = f"at most {case.gas.steady_iteration_limit:,} {case.gas.steady_solver} iterations"
+        top = case.gas.steady_iteration_limit if max_iterations is None else int(max_iterations)
+        given = "" if max_iterations is None else " (--max-iterations)"
+        limit = f"at most {top:,} {case.gas.steady_solver} iterations{given}"
         if hit:
             source = f"steady state from the cache ({folder}; cache hit)"
         elif gas_resumed:

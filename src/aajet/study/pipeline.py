@@ -393,7 +393,8 @@ def run_case(
         supersede_summary(out, sessions.current["started"])  # completed only at this one's end
         restart_at = float(restart["clock"]["time"]) if restart is not None else None
         banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial,
-                            gas_resumed=resume and restart is None)  # fmt: skip
+                            gas_resumed=resume and restart is None,
+                            max_iterations=max_gas_iterations)  # fmt: skip
         report("banner", banner)
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)

@@ -21,7 +21,8 @@ def test_banner_comes_first_then_mesh_then_gas_then_the_monitor_lines(tiny_run):
                         "0.4 ms)")  # fmt: skip
     assert lines[1] == f"  output folder: {tiny_run.out}"
     assert lines[2].startswith("  gas: steady state not cached (cache miss): solved first, at "
-                               "most 500 implicit iterations, then cached in ")  # fmt: skip
+                               "most 60 implicit iterations (--max-iterations), then cached "
+                               "in ")  # fmt: skip
     mesh = next(i for i, line in enumerate(lines) if line.startswith("  mesh: "))
     cells = tiny_run.summary["run"]["mesh_cells"]
     assert lines[mesh].startswith(f"  mesh: {cells:,} cells")
