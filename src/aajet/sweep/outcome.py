@@ -185,7 +185,10 @@ def earlier_outcome(sc: SweepCase) -> CaseOutcome | None:
         return None
     status = summary.get("status")
     if status not in COMPLETED_STATUSES:
-        logger.warning("case %s: status %r in an earlier run; running it again", sc.name, status)
+        action = "running it again from t = 0"
+        if status in ("interrupted", "incomplete") and checkpoint_files(sc.out_dir):
+            action = "resuming it from its checkpoints"
+        logger.warning("case %s: status %r in an earlier run; %s", sc.name, status, action)
         return None
     record_path = sc.out_dir / CASE_RECORD
     if record_path.is_file():

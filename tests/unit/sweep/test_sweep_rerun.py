@@ -63,8 +63,24 @@ def test_only_a_completed_summary_counts_as_finished(tiny_sweep_file, caplog):
     with caplog.at_level(logging.WARNING, logger="aajet.sweep"):
         finished = [earlier_outcome(sc) is not None for sc in spec.cases]
     assert finished == [False, False, False, True]
-    for status in statuses[:3]:
-        assert f"status '{status}' in an earlier run; running it again" in caplog.text
+    for status in statuses[:3]:  # no checkpoints: all three start again
+        assert f"status '{status}' in an earlier run; running it again from t = 0" in caplog.text
+
+
+def test_the_log_says_which_cases_resume_and_which_start_again(tiny_sweep_file, caplog):
+    spec = load_sweep(tiny_sweep_file)
+    for sc, status in zip(spec.cases, ("failed", "incomplete", "interrupted"), strict=False):
+        _leave(sc, status=status, checkpoints=True)
+    with caplog.at_level(logging.WARNING, logger="aajet.sweep"):
+        assert [earlier_outcome(sc) for sc in spec.cases[:3]] == [None, None, None]
+    names = [sc.name for sc in spec.cases]
+    assert f"{names[0]}: status 'failed' in an earlier run; running it again from t = 0" in (
+        caplog.text
+    )
+    for name, status in zip(names[1:3], ("incomplete", "interrupted"), strict=True):
+        assert f"{name}: status '{status}' in an earlier run; resuming it from its checkpoints" in (
+            caplog.text
+        )
 
 
 def test_a_rerun_redoes_the_failed_and_incomplete_cases(tiny_sweep_file):
