@@ -64,8 +64,18 @@ def _check_is_folder(out: Path, option: str) -> None:
         )
 
 
-def remove_stale_temporaries(out: Path | str) -> list[Path]:
-    """Delete the ``.<name>.*.tmp`` files of interrupted atomic writes in the run folder.
+def remove_stale_temporaries(
+    out: Path | str, folders: tuple[str, ...] = OUTPUT_FOLDERS
+) -> list[Path]:
+    """Delete the ``.<name>.*.tmp`` files of interrupted atomic writes in an output folder.
+
+    Parameters
+    ----------
+    out : path
+        The folder: a run folder, the results folder of a sweep or of ``aajet report``.
+    folders : tuple of str
+        Its sub-folders written atomically (``""``: the folder itself); by default a run
+        folder's.
 
     Returns
     -------
@@ -73,7 +83,7 @@ def remove_stale_temporaries(out: Path | str) -> list[Path]:
         The files removed.
     """
     removed = []
-    for name in OUTPUT_FOLDERS:
+    for name in folders:
         folder = Path(out) / name
         if not folder.is_dir():
             continue

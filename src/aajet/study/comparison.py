@@ -30,6 +30,7 @@ import numpy as np
 from aajet.config import Case, load_case
 from aajet.io.csv_table import write_csv
 from aajet.io.json_file import read_json, write_json
+from aajet.io.run_folder import remove_stale_temporaries
 from aajet.mesh.io.atomic import atomic_write_text
 from aajet.post import AxialProfile, centreline_comparison_figure, read_axial_csv
 from aajet.post.centreline import centreline_radius
@@ -306,6 +307,7 @@ def write_comparison(runs: Sequence[RunRecord], out: str | Path) -> dict[str, An
     if not runs:
         raise ValueError("write_comparison: no runs")
     out = Path(out)
+    remove_stale_temporaries(out, ("", "figures"))  # of a comparison killed while written
     solutions, group = _theory_groups(runs)
     theories = [solutions[g] for g in group]
     keys = differing_settings([r.case for r in runs])

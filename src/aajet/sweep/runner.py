@@ -27,6 +27,7 @@ from typing import Any
 
 from aajet.config import ConfigError
 from aajet.io import write_json
+from aajet.io.run_folder import remove_stale_temporaries
 from aajet.sweep.execute import (
     error_record,
     execute_case,
@@ -49,6 +50,8 @@ from aajet.sweep.spec import SweepCase, SweepSpec
 logger = logging.getLogger(__name__)
 
 GAS_CACHE = "gas_cache"
+#: Sub-folders of a sweep's results folder written atomically ("": the folder itself).
+SWEEP_FOLDERS = ("", "figures", "theory", "theory/figures")
 #: How often the gas caches of waiting groups are probed [s].
 GAS_POLL_SECONDS = 2.0
 
@@ -263,6 +266,7 @@ def run_sweep(
                 allowed="an importable function 'package.module:function'",
             )
     spec.output.mkdir(parents=True, exist_ok=True)
+    remove_stale_temporaries(spec.output, SWEEP_FOLDERS)  # of a sweep killed while reporting
     write_state(spec, outcomes)
     logger.info(
         "sweep %s: %d cases, %d to run, %d finished earlier",

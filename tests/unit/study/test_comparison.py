@@ -61,6 +61,17 @@ def test_files_are_written_and_read_back(two_runs, tmp_path):
     assert "![centreline](figures/centreline_comparison.png)" in text
 
 
+def test_temporaries_of_a_killed_comparison_are_removed(two_runs, tmp_path):
+    out = tmp_path / "cmp"
+    (out / "figures").mkdir(parents=True)
+    stale = [out / ".comparison.md.x1.tmp", out / "figures" / ".centreline_comparison.png.x2.tmp"]
+    for path in stale:
+        path.write_text("half", encoding="utf-8")
+    write_comparison([read_run(p) for p in two_runs], out)
+    assert not [p for p in stale if p.exists()]
+    assert not list(out.rglob(".*.tmp"))
+
+
 def test_read_run_restores_the_axial_profile(two_runs):
     run = read_run(two_runs[0])
     z, u = axial_samples(centreline_from_case(run.case), 0.996)

@@ -118,3 +118,19 @@ def test_the_sweep_runner_resumes_or_starts_over(tmp_path, monkeypatch):
     refuse = True
     sweep_case.run_sweep_case(case, tmp_path / "b", None)
     assert calls == [(False, False), (True, False), (True, False), (False, True)]
+
+
+def test_temporaries_of_a_sweep_killed_while_reporting_are_removed(tiny_sweep_file):
+    """The report, tables and figures of a sweep are written atomically; a kill among them
+    leaves hidden temporaries, which the next run of the sweep removes."""
+    spec = load_sweep(tiny_sweep_file)
+    for sc in spec.cases:  # every case finished: no cluster is started
+        _leave(sc, status="completed")
+    stale = [spec.output / ".report.md.a1.tmp", spec.output / "figures" / ".v.png.a2.tmp",
+             spec.output / "theory" / "figures" / ".c.png.a3.tmp"]  # fmt: skip
+    for path in stale:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("half", encoding="utf-8")
+    result = run_sweep(spec, report=False)
+    assert len(result.skipped) == len(spec.cases)
+    assert not [p for p in stale if p.exists()]
