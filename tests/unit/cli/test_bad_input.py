@@ -384,5 +384,5 @@ def test_the_probe_counts():
 
     total = len(ROWS) + len(RUN_ROWS) + len(OTHER_ROWS) + len(MESH_ROWS) + 1 + len(BAD_CASES)
     # +1: the sweep with a bad case
-    assert len(ROWS) >= 90 and len(MESH_ROWS) >= 10
-    assert total >= 140, total
+    assert len(ROWS) >= 92 and len(MESH_ROWS) >= 17 and len(OTHER_ROWS) >= 8
+    assert total >= 164, total
