@@ -215,7 +215,8 @@ def test_too_little_free_space_is_refused_before_writing(tmp_path, monkeypatch):
     message = str(info.value)
     assert "too little free space (0.0 MB free, less than the checkpoint's" in message
     assert "plus the 16 MB kept free for log.txt, the summary and the other outputs" in message
-    assert "the disk is full or nearly full" in message and "earlier checkpoints are kept" in message
+    assert "the disk is full or nearly full" in message
+    assert "the earlier checkpoints are kept" in message
     assert not list(tmp_path.glob(".*.tmp"))
     assert manager.latest_valid() == newest
 
