@@ -19,6 +19,7 @@ import time
 import pytest
 
 from aajet.cli import main
+from aajet.io.checkpoint import CheckpointManager
 from aajet.study.interrupts import DeferredInterrupt, last_signal, sigterm_as_interrupt
 
 pytestmark = pytest.mark.skipif(not hasattr(signal, "SIGTERM"), reason="needs POSIX signals")
@@ -82,7 +83,11 @@ def test_sigterm_in_the_coupled_run_saves_everything_and_resumes(tmp_path, capsy
     assert (out / "figures" / "axial_velocity_drag.png").is_file()
     assert (out / "report.md").is_file() and (out / "statistics" / "axial.csv").is_file()
     files = sorted((out / "checkpoints").glob("checkpoint_*.h5"))
-    assert int(files[-1].name[11:20]) > 50  # the interrupt's own checkpoint
+    # the interrupt's own checkpoint, of the state it stopped at: after step 50, or step 50's
+    # file itself when the signal came while step 50 was being checkpointed (a loaded machine)
+    assert int(files[-1].name[11:20]) >= 50 and files[-1].name in err
+    header = CheckpointManager(out / "checkpoints").read_header(files[-1])
+    assert header.time == pytest.approx(stopped, rel=1e-9)
 
     # a new run into the folder is refused, and says which option to use
     again = run_args(out, cache, [*OVERRIDES, 'run.end_time="60 us"'], 60)
