@@ -61,7 +61,7 @@ from aajet.study.kernels import compile_gas_kernels
 from aajet.study.monitor import Reporter, RunMonitor, RunSessions
 from aajet.study.preflight import preflight
 from aajet.study.progress import CoupledProgress
-from aajet.study.results import write_results, write_stage_summary
+from aajet.study.results import supersede_summary, write_results, write_stage_summary
 from aajet.study.run_checkpoints import RunCheckpoints, health_check_callback
 from aajet.study.steady_checkpoints import steady_gas_checkpointed
 from aajet.study.threads import numba_threads
@@ -186,9 +186,11 @@ def run_case(
             reporter(event, data)
 
     try:
+        supersede_summary(out, sessions.current["started"])  # completed only at this one's end
         restart_at = float(restart["clock"]["time"]) if restart is not None else None
         banner = run_banner(case, out, cache, resumed_from=restart_at, from_run=initial,
-                            gas_resumed=resume and restart is None)  # fmt: skip
+                            gas_resumed=resume and restart is None,
+                            max_iterations=max_gas_iterations)  # fmt: skip
         report("banner", banner)
         mesh = build_mesh(case.mesh)
         logger.info("mesh: %s", mesh)
@@ -356,10 +358,17 @@ def run_case(
                 error.note = f"{error.note}; {step_note}" if error.note else step_note
             raise error
         return summary
+    except OSError as exc:  # an output not written (a full disk): the reason in log.txt too
+        logger.error("run stopped: %s", exc)
+        raise
     finally:
         if progress_bar is not None:
             progress_bar.close()
         guards.close()
-        if sessions.current["status"] == "running":  # stopped by an exception
-            sessions.update(status="stopped by an error")
-        detach_log_file(handler)
+        try:
+            if sessions.current["status"] == "running":  # stopped by an exception
+                sessions.update(status="stopped by an error")
+        except OSError as exc:  # the disk still full: keep the first error, not this one
+            logger.error("statistics/sessions.json not updated: %s", exc)
+        finally:
+            detach_log_file(handler)
