@@ -11,7 +11,7 @@ threads, other jobs sharing it):
 * coupled run with the quasi-steady gas: one coupling step (``coupling_interval`` DEM steps)
   costs :data:`STEP_OVERHEAD_S` plus :data:`STEP_S_PER_CELL` per cell, and every
   ``gas_update_interval`` the gas relaxation about :data:`UPDATE_ITERATIONS` implicit
-  iterations of :data:`IMPLICIT_ITERATION_S_PER_CELL` per cell (the matrix reused);
+  iterations of :data:`UPDATE_ITERATION_S_PER_CELL` per cell (one matrix assembly each update);
 * coupled run with a time-accurate gas: coupling steps of a whole number of DEM steps no longer
   than the gas CFL step, ≈ 12.6 ns for the paper's 25 µm cells at CFL 0.8 (scaled with the
   smallest cell size and the CFL number), so one gas step per 10 ns DEM step on the paper mesh,
@@ -34,15 +34,20 @@ from aajet.study.kernels import COMPILE_TIME_ESTIMATE_S
 GAS_ITERATION_S_PER_CELL = 1.5e-6
 #: Share of ``gas.steady_max_iterations`` a bundled case needs to converge.
 EXPECTED_ITERATION_SHARE = 0.8
-#: Implicit steady solver: iterations to converge and wall time per cell and iteration [s].
-IMPLICIT_ITERATIONS = 300
-IMPLICIT_ITERATION_S_PER_CELL = 1.0e-5
-#: Quasi-steady coupling step without the gas: fixed cost [s] and cost per cell [s].
+#: Implicit steady solver: iterations to converge and wall time per cell and iteration [s]
+#: (2026-12-22, shared machine: quickstart 250 iterations in 25 s, zhu2021_baseline 262 in
+#: 349 s).
+IMPLICIT_ITERATIONS = 260
+IMPLICIT_ITERATION_S_PER_CELL = 2.2e-5
+#: Quasi-steady coupling step without the gas: fixed cost [s] and cost per cell [s]
+#: (zhu2021_baseline 2026-12-22: 15,000 steps and 750 gas updates in 1,316 s, about half of
+#: it the gas updates).
 STEP_OVERHEAD_S = 8e-3
-STEP_S_PER_CELL = 1.0e-7
-#: Implicit iterations per gas update of the quasi-steady gas (matrix reused in most).
-UPDATE_ITERATIONS = 2.0
-UPDATE_ITERATION_S_PER_CELL = 6e-6
+STEP_S_PER_CELL = 6.3e-7
+#: Implicit iterations per gas update of the quasi-steady gas (the limit, 3, in nearly all
+#: updates of the paper case) and their cost per cell, a matrix assembly included [s].
+UPDATE_ITERATIONS = 3.0
+UPDATE_ITERATION_S_PER_CELL = 5.2e-6
 #: Time-accurate gas: cost of one explicit gas step per cell [s].
 GAS_STEP_S_PER_CELL = 1.0e-6
 #: CFL step of the paper mesh (25 µm cells, CFL 0.8) [s] and its reference cell size [m].
