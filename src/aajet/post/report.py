@@ -196,6 +196,15 @@ def _particles_and_gas(summary: Mapping[str, Any]) -> list[list[str]]:
                      "tolerance)", "–", f"{significant(quasi.get('residual_ratio_mean'), 2)} ("
                      f"{significant(quasi.get('residual_ratio_max'), 2)}; "
                      f"{significant(quasi.get('residual_ratio_tolerance'), 2)})"])  # fmt: skip
+        if "cfl_cuts" in quasi:
+            rows.append(["Quasi-steady gas: CFL configured / lowest reached (cuts)", "–",
+                         f"{significant(quasi.get('cfl'), 3)} / "
+                         f"{significant(quasi.get('cfl_lowest'), 3)} "
+                         f"({int(quasi['cfl_cuts'])})"])  # fmt: skip
+        rows.append(["Quasi-steady gas: not validated for the region shares", "–",
+                     "on the quickstart mesh its region 3 share is 11–12 points above the "
+                     "time-accurate gas's (docs/validation.md); use coupling.gas_stepping = "
+                     "time_accurate for region shares"])  # fmt: skip
     gas = summary.get("gas_steady_state") or {}
     if gas:
         criterion = {"residual": "density-residual test", "mass_flow": "mass-flow test"}
