@@ -23,7 +23,7 @@ def _shear(model: GasModel, rate: float) -> None:
 def _interior(model: GasModel) -> np.ndarray:
     """Cells of the central 2 × 2 × 2 block, whose least-squares stencil sees no boundary."""
     c = model.stencil.cell_centre
-    return np.all((c > 1.5e-3) & (c < 4.5e-3), axis=1)
+    return np.all((c > 2.0e-3) & (c < 4.0e-3), axis=1)
 
 
 def test_lift_gradients_are_those_of_the_current_state():
