@@ -8,14 +8,15 @@ from aajet.study.estimate import estimate_run_time, estimate_text
 
 
 def test_quickstart_estimate_matches_the_measured_run():
-    """Fresh install, 2 cores: 3 min 44 s (gas 72 s, coupled 162 s with compilation)."""
+    """Fresh install, 2 cores, 2026-12-22: 277 s (kernels compiled in ≈ 130 s, steady gas
+    10 s, coupled run ≈ 125 s)."""
     case = load_case("quickstart")
     e = estimate_run_time(case, 4820, gas_cached=False, kernels_cached=False)
     assert e.coupling_steps == 8000  # 0.4 ms / (5 × 10 ns)
-    assert e.total_s == pytest.approx(224.0, rel=0.5)
+    assert e.total_s == pytest.approx(277.0, rel=0.5)
     cached = estimate_run_time(case, 4820, gas_cached=True, kernels_cached=True)
     assert cached.gas_s == 0.0 and cached.compile_s == 0.0
-    assert cached.coupled_s == pytest.approx(127.0, rel=0.5)  # 162 s less ≈ 35 s compilation
+    assert cached.coupled_s == pytest.approx(125.0, rel=0.5)
 
 
 def test_paper_case_estimate_counts_its_coupling_steps():
