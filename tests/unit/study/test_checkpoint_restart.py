@@ -164,7 +164,7 @@ def test_real_ctrl_c_is_deferred_to_the_end_of_the_step(reference, monkeypatch, 
 
     def step(self):
         if self.n_steps == 33:
-            os.kill(os.getpid(), signal.SIGINT)  # arrives inside the step
+            signal.raise_signal(signal.SIGINT)  # arrives inside the step (main thread)
         return original(self)
 
     monkeypatch.setattr(CoupledModel, "step", step)

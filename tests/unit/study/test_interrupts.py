@@ -167,12 +167,15 @@ def test_overwrite_deletes_the_checkpoints_and_starts_again(tmp_path):
 
 
 def test_sigterm_acts_as_ctrl_c_and_is_recorded():
+    # raise_signal delivers to this (the main) thread: os.kill on the process may land on a
+    # Numba worker thread, and then the handler ran only after the 1 s sleep and the
+    # pytest.raises block (a CI failure under load, 2026-12-22)
     with sigterm_as_interrupt(), pytest.raises(KeyboardInterrupt):
-        os.kill(os.getpid(), signal.SIGTERM)
+        signal.raise_signal(signal.SIGTERM)
         time.sleep(1.0)
     assert last_signal() == signal.SIGTERM
     with sigterm_as_interrupt(), pytest.raises(KeyboardInterrupt):
-        os.kill(os.getpid(), signal.SIGINT)
+        signal.raise_signal(signal.SIGINT)
         time.sleep(1.0)
     assert last_signal() == signal.SIGINT
 
@@ -180,11 +183,11 @@ def test_sigterm_acts_as_ctrl_c_and_is_recorded():
 def test_deferred_interrupt_waits_for_the_loop_then_a_second_signal_stops_at_once():
     before = (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM))
     with DeferredInterrupt() as interrupt:
-        os.kill(os.getpid(), signal.SIGTERM)
+        signal.raise_signal(signal.SIGTERM)
         time.sleep(0.1)
         assert interrupt.requested and interrupt.signum == signal.SIGTERM
         with pytest.raises(KeyboardInterrupt):
-            os.kill(os.getpid(), signal.SIGINT)
+            signal.raise_signal(signal.SIGINT)
             time.sleep(1.0)
     assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
 
