@@ -200,6 +200,13 @@ ROWS: list[Row] = [
     ("imported mesh that does not exist",
      [SET, "mesh.generator=gmsh", SET, "mesh.path=/no/such/mesh.msh"],
      "mesh.path", "/no/such/mesh.msh", None),
+    # --- solver settings of the implicit and quasi-steady gas
+    ("implicit CFL start below its range", [SET, "gas.implicit_cfl_start=0.1"],
+     "gas.implicit_cfl_start", "0.1", None),
+    ("implicit CFL start above the ceiling",
+     [SET, "gas.implicit_cfl_start=100", SET, "gas.implicit_cfl_max=40"],
+     "gas.implicit_cfl_start", "100", None),
+    ("quasi-steady gas CFL zero", [SET, "coupling.gas_cfl=0"], "coupling.gas_cfl", "0", None),
     # --- command-line options
     ("unknown option", ["--bogus"], "--bogus", "--bogus", None),
     ("--gas-cache names an existing file", ["--gas-cache", "{case}"],
