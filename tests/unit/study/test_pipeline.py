@@ -56,6 +56,11 @@ def test_run_writes_every_output(tmp_path, capsys):
         for key in ("crossings", "mean_axial_velocity", "centerline_axial_velocity",
                     "region_shares", "gstar_max"):  # fmt: skip
             assert key in summary[plane], (plane, key)
+    # the quasi-steady gas (the quickstart's): its updates and CFL control are reported
+    quasi = summary["quasi_steady_gas"]
+    assert quasi["updates"] == 4 and quasi["iterations"] >= quasi["updates"]  # every 1 µs
+    assert quasi["cfl"] == 20.0 and quasi["cfl_cuts"] >= 0
+    assert quasi["cfl_lowest"] <= quasi["cfl_final"] <= quasi["cfl"]
     # a second run reuses the cached steady gas state
     assert main(["run", "--out", str(tmp_path / "again"), *TINY]) == 0
     again = json.loads((tmp_path / "again" / "statistics" / "summary.json").read_text())
