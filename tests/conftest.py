@@ -59,3 +59,18 @@ def parse_vtk(path) -> tuple[ET.Element, dict[str, np.ndarray]]:
 def vtk_parser():
     """The :func:`parse_vtk` helper."""
     return parse_vtk
+
+
+@pytest.fixture(autouse=True)
+def _signal_handlers_restored():
+    """Every test leaves the SIGINT and SIGTERM handlers as it found them: a handler left
+    installed (a deferred-interrupt handler of an in-process run) made later signal tests
+    depend on the order of the suite (CI, 2026-12-22)."""
+    import signal
+
+    before = (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM))
+    yield
+    if before[0] is not None and signal.getsignal(signal.SIGINT) is not before[0]:
+        signal.signal(signal.SIGINT, before[0])
+    if before[1] is not None and signal.getsignal(signal.SIGTERM) is not before[1]:
+        signal.signal(signal.SIGTERM, before[1])

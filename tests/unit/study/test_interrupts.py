@@ -167,9 +167,10 @@ def test_overwrite_deletes_the_checkpoints_and_starts_again(tmp_path):
 
 
 def test_sigterm_acts_as_ctrl_c_and_is_recorded():
-    # raise_signal delivers to this (the main) thread: os.kill on the process may land on a
-    # Numba worker thread, and then the handler ran only after the 1 s sleep and the
-    # pytest.raises block (a CI failure under load, 2026-12-22)
+    # from Python's own SIGINT handler, whatever the tests before left (the contract of
+    # sigterm_as_interrupt is stated for it); raise_signal delivers to this (the main) thread
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     with sigterm_as_interrupt(), pytest.raises(KeyboardInterrupt):
         signal.raise_signal(signal.SIGTERM)
         time.sleep(1.0)
